@@ -1,0 +1,109 @@
+"""Common interface of every lateral guidance law.
+
+Sign conventions (thesis Figure 2.6, written once here and tested in tests/test_conventions.py):
+
+* NED earth frame; angles in radians inside the package.
+* ``y_m``: cross-track error, **positive to the right of the path** (looking along the path).
+* ``chi_e_rad``: intercept course chi - chi_R, wrapped to (-pi, pi]; positive when the ground
+  velocity points to the right of the path direction, so ``dy/dt = V sin(chi_E)`` (2.50).
+* ``chi_r_dot_radps``: rate of the reference course, +V/R on a clockwise (right-hand) arc,
+  -V/R on a counter-clockwise arc, 0 on straight legs.
+* ``curvature_1pm``: signed path curvature, +1/R clockwise, -1/R counter-clockwise, 0 straight.
+* ``phi_rad``: roll angle, positive right wing down (turns right, chi increasing).
+
+A law is a small object with frozen parameters and, where the law needs it, explicit resettable
+state. ``command`` takes a :class:`GuidanceInput` and returns a :class:`GuidanceOutput`; the
+roll reference is always bounded by +-phi_max. Laws never read a clock or a global.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar, Protocol, runtime_checkable
+
+NAN = float("nan")
+G_MPS2 = 9.81
+"""Gravity used by the thesis's designs (m/s^2)."""
+
+
+@dataclass(frozen=True)
+class GuidanceInput:
+    """What a lateral law sees at one guidance step (all SI, radians)."""
+
+    y_m: float
+    chi_e_rad: float
+    phi_rad: float
+    v_mps: float
+    chi_r_dot_radps: float = 0.0
+    curvature_1pm: float = 0.0
+    dt_s: float = 0.02
+
+    def check_finite(self, law: str) -> None:
+        """Raise ``ValueError`` naming the offending field if any input is NaN or infinite."""
+        for name in ("y_m", "chi_e_rad", "phi_rad", "v_mps", "chi_r_dot_radps", "curvature_1pm",
+                     "dt_s"):
+            value = getattr(self, name)
+            if not math.isfinite(value):
+                raise ValueError(f"guidance law {law!r}: input {name}={value!r} is not finite")
+        if self.v_mps <= 0.0:
+            raise ValueError(f"guidance law {law!r}: ground speed v_mps={self.v_mps!r} must be > 0")
+        if self.dt_s <= 0.0:
+            raise ValueError(f"guidance law {law!r}: dt_s={self.dt_s!r} must be > 0")
+
+
+@dataclass(frozen=True)
+class GuidanceOutput:
+    """What a lateral law returns.
+
+    ``phi_ref_rad`` is the bounded roll reference handed to the roll autopilot. ``sigma`` is the
+    law's (primary) sliding variable and ``sigma_dot`` its derivative where the law uses it
+    (second-order laws); ``phi_e_rad`` is the roll error output of the roll-error laws (Chapters 5
+    and 6, where phi_ref = phi + phi_E). ``u`` is the law's raw control before bounding (e.g.
+    tan(phi_ref) for FOSMC laws, phi_E for PIGC). Fields that do not apply are NaN, so a log keeps
+    the same columns for every law.
+    """
+
+    phi_ref_rad: float
+    sigma: float = NAN
+    sigma_dot: float = NAN
+    phi_e_rad: float = NAN
+    u: float = NAN
+
+
+@runtime_checkable
+class GuidanceLaw(Protocol):
+    """Protocol every lateral law implements (including user laws)."""
+
+    name: ClassVar[str]
+    params: Any
+
+    def reset(self) -> None:
+        """Clear internal state (integrators, filters); stateless laws do nothing."""
+
+    def command(self, inp: GuidanceInput) -> GuidanceOutput:
+        """One guidance step."""
+
+    def manifold_chi_e(self, y_m: float) -> float:
+        """chi_E on the law's sliding manifold at cross-track y (sigma = 0), for phase portraits.
+
+        Laws without a 2-D manifold return NaN.
+        """
+
+
+def sat(x: float, limit: float) -> float:
+    """Clamp ``x`` to [-limit, limit]."""
+    return max(-limit, min(limit, x))
+
+
+def smooth_sign(s: float, eps: float) -> float:
+    """Boundary-layer sign function s / (|s| + eps) (section 2.1.6.1, quasi sliding mode)."""
+    return s / (abs(s) + eps)
+
+
+def wrap_pi(angle_rad: float) -> float:
+    """Wrap an angle to (-pi, pi]."""
+    a = math.fmod(angle_rad + math.pi, 2.0 * math.pi)
+    if a <= 0.0:
+        a += 2.0 * math.pi
+    return a - math.pi

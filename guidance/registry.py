@@ -1,0 +1,73 @@
+"""Registry of lateral guidance laws by name.
+
+A scenario names a law (``sigma_p``, ``rta`` ...); :func:`make_law` builds it with the thesis's
+parameters, optionally overridden key by key. User laws join with :func:`register`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from guidance.base import GuidanceLaw
+
+# name -> (module, class). Imported lazily so a broken optional law cannot break the others.
+_BUILTIN: dict[str, tuple[str, str]] = {
+    "sigma_z": ("guidance.fosmc", "SigmaZLaw"),
+    "sigma_p": ("guidance.fosmc", "SigmaPLaw"),
+    "sigma_c": ("guidance.fosmc", "SigmaCLaw"),
+    "manifold3d": ("guidance.manifold3d", "Manifold3DLaw"),
+    "rta": ("guidance.rta", "RTALaw"),
+    "pigc": ("guidance.pigc", "PIGCLaw"),
+    "pd": ("guidance.baselines", "PDLaw"),
+    "l1": ("guidance.baselines", "L1Law"),
+}
+_USER: dict[str, Callable[..., GuidanceLaw]] = {}
+
+
+def register(name: str, factory: Callable[..., GuidanceLaw]) -> None:
+    """Register a user law; ``factory(params=None)`` must return a GuidanceLaw."""
+    if name in _BUILTIN or name in _USER:
+        raise ValueError(f"guidance law {name!r} is already registered")
+    _USER[name] = factory
+
+
+def names() -> list[str]:
+    """All registered law names, built-in first."""
+    return list(_BUILTIN) + sorted(_USER)
+
+
+def law_class(name: str) -> type:
+    """The class implementing a built-in law."""
+    if name not in _BUILTIN:
+        raise KeyError(f"unknown guidance law {name!r}; known: {', '.join(names())}")
+    module, cls = _BUILTIN[name]
+    return getattr(importlib.import_module(module), cls)
+
+
+def params_class(name: str) -> type:
+    """The frozen parameter dataclass of a built-in law."""
+    return law_class(name).Params
+
+
+def make_law(name: str, overrides: Mapping[str, Any] | None = None) -> GuidanceLaw:
+    """Build a law by name with the thesis's defaults, replacing the given parameters.
+
+    Unknown parameter names raise ``KeyError`` listing the valid ones.
+    """
+    if name in _USER:
+        return _USER[name](overrides)
+    cls = law_class(name)
+    params = cls.Params()
+    if overrides:
+        valid = {f.name for f in dataclasses.fields(params)}
+        unknown = sorted(set(overrides) - valid)
+        if unknown:
+            raise KeyError(
+                f"guidance law {name!r} has no parameter(s) {', '.join(unknown)}; "
+                f"valid: {', '.join(sorted(valid))}"
+            )
+        params = dataclasses.replace(params, **dict(overrides))
+    return cls(params)
