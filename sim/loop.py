@@ -24,7 +24,14 @@ import pandas as pd
 
 from analysis.metrics import Metrics, compute
 from autopilot.base import RollInput
-from autopilot.longitudinal import AirspeedHold, AltitudeHold, YawDamper
+from autopilot.longitudinal import (
+    AirspeedHold,
+    AirspeedInput,
+    AltitudeHold,
+    AltitudeInput,
+    YawDamper,
+    YawInput,
+)
 from autopilot.registry import make_roll_autopilot
 from guidance.base import GuidanceInput, GuidanceOutput, wrap_pi
 from guidance.path import PathManager
@@ -186,7 +193,7 @@ def run(
                 sensors.baro.last,
                 sensors.airspeed.last,
             )
-            wind.update(plant, t, truth.altitude_m)
+            wind.update(plant, t, truth.altitude_m, truth.airspeed_mps, dt_ctrl)
 
             # Outer loop: path manager and guidance on the guidance ticks (GPS-limited data).
             if k % n_guid == 0:
@@ -208,16 +215,20 @@ def run(
                 RollInput(gout.phi_ref_rad, ahrs.phi_rad, ahrs.p_radps, dt_ctrl, pitot.airspeed_mps)
             )
             lon = alt_hold.command(
-                alt_ref,
-                baro.altitude_m,
-                baro.climb_mps,
-                ahrs.theta_rad,
-                ahrs.q_radps,
-                ahrs.phi_rad,
-                dt_ctrl,
+                AltitudeInput(
+                    alt_ref,
+                    baro.altitude_m,
+                    baro.climb_mps,
+                    ahrs.theta_rad,
+                    ahrs.q_radps,
+                    ahrs.phi_rad,
+                    dt_ctrl,
+                )
             )
-            thr = spd_hold.command(v_ref, pitot.airspeed_mps, dt_ctrl)
-            rud = yaw_damper.command(ahrs.r_radps, ahrs.phi_rad, pitot.airspeed_mps, dt_ctrl)
+            thr = spd_hold.command(AirspeedInput(v_ref, pitot.airspeed_mps, dt_ctrl)).throttle
+            rud = yaw_damper.command(
+                YawInput(ahrs.r_radps, ahrs.phi_rad, pitot.airspeed_mps, dt_ctrl)
+            ).rudder_rad
             plant.set_controls(rout.delta_a_rad, lon.elevator_rad, rud, thr)
 
             log.append(

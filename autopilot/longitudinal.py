@@ -1,0 +1,300 @@
+"""Longitudinal holds and the yaw damper the thesis assumes exist (section 2.3.2.2).
+
+The thesis designs only the lateral guidance and the roll autopilot; it assumes "an altitude
+control design [95] is available" and a bounded speed profile (2.43). These are conventional
+loops with limits and anti-windup, written in the same style as the roll autopilots: frozen
+``Params``, explicit resettable state, ``dt`` passed in, no clock, no globals, SI units and
+radians inside.
+
+Surface sign conventions (Etkin/JSBSim): +elevator = trailing edge down = NOSE-DOWN pitching
+moment (Cm_de < 0); +rudder = trailing edge left = NOSE-LEFT yawing moment (Cn_dr < 0).
+
+Trim: the outputs are absolute surface positions / throttle, trim + correction. The trim values
+live in the Params (``elevator_trim_rad``, ``theta_trim_rad``, ``throttle_trim``,
+``rudder_trim_rad``), default 0 (0.5 for throttle); a closed loop builds the holds after trimming
+the plant, e.g. ``dataclasses.replace(AltitudeHold.Params(), elevator_trim_rad=trim.elevator_rad,
+theta_trim_rad=trim.theta_rad)``.
+
+The default gains are starting values for an 8-10 kg, 2 m span aerobatic UAV at 33 m/s, checked
+on simple models in tests/test_longitudinal.py; they are retuned on the JSBSim plant elsewhere.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+DEG = math.pi / 180.0
+G_MPS2 = 9.81
+
+
+def _check(inp: Any, who: str) -> None:
+    for key, value in vars(inp).items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f"{who}: input {key}={value!r} is not finite")
+    if inp.dt_s <= 0.0:
+        raise ValueError(f"{who}: dt_s={inp.dt_s!r} must be > 0")
+
+
+def _clamp(x: float, lo: float, hi: float) -> float:
+    return lo if x < lo else hi if x > hi else x
+
+
+def turn_lift_factor(phi_rad: float, phi_max_rad: float) -> float:
+    """Extra lift needed in a level banked turn, 1/cos(phi) - 1, with |phi| capped at phi_max."""
+    phi = min(abs(phi_rad), phi_max_rad)
+    return 1.0 / math.cos(phi) - 1.0
+
+
+# --------------------------------------------------------------------------------------------
+# Altitude hold: altitude -> pitch reference -> elevator
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class AltitudeInput:
+    """One step of the altitude hold (SI): references, measurements, dt."""
+
+    h_ref_m: float
+    h_m: float
+    h_dot_mps: float  # measured climb rate (barometric altimeter or -v_down), positive up
+    theta_rad: float
+    q_radps: float
+    phi_rad: float
+    dt_s: float
+
+
+@dataclass(frozen=True)
+class AltitudeOutput:
+    """Absolute elevator command (rad, +nose-down) and the pitch reference it tracks (rad)."""
+
+    elevator_rad: float
+    theta_ref_rad: float
+    saturated: bool = False  # elevator at a limit
+    theta_ref_saturated: bool = False
+
+
+class AltitudeHold:
+    """Altitude hold: outer PI + climb-rate damping to theta_ref, inner pitch PI + q damping.
+
+    theta_ref = theta_trim + kp_h e_h + I_h - kd_h h_dot + k_turn_theta (1/cos phi - 1)
+                clamped to [theta_min, theta_max];   I_h_dot = ki_h e_h,  e_h = h_ref - h (m),
+                the altitude integrator running only while |e_h| < i_h_band_m
+    elevator  = elevator_trim - (kp_theta e_theta + I_theta) + kq q
+                - k_turn_elevator (1/cos phi - 1)   clamped to [elevator_min, elevator_max];
+                I_theta_dot = ki_theta e_theta,  e_theta = theta_ref - theta (rad)
+
+    Signs: a positive altitude error raises theta_ref; a positive pitch error gives a NEGATIVE
+    (nose-up) elevator increment; positive q (nose-up rate) adds nose-down elevator (damping); the
+    turn feed-forward adds nose-up elevator for the (1/cos phi - 1) extra lift of a level turn.
+    Anti-windup: conditional integration (an integrator does not move in the direction that
+    pushes its loop's output further into the limit), integrator authority clamps, and the
+    altitude integrator limited to a band around the reference (it trims out a wrong
+    theta_trim; moment disturbances are the pitch integrator's job).
+    """
+
+    name: ClassVar[str] = "altitude_hold"
+
+    @dataclass(frozen=True)
+    class Params:
+        kp_h_radpm: float = 0.012  # rad of pitch per m of altitude error
+        ki_h_radpms: float = 0.001  # rad per (m s)
+        kd_h_radspm: float = 0.02  # rad per (m/s) of climb rate
+        i_h_max_rad: float = 5.0 * DEG  # authority of the altitude integrator
+        i_h_band_m: float = 5.0  # the altitude integrator runs only while |e_h| < band
+        theta_max_rad: float = 15.0 * DEG
+        theta_min_rad: float = -10.0 * DEG
+        kp_theta: float = 1.2  # rad of elevator per rad of pitch error
+        ki_theta_ps: float = 0.6  # 1/s
+        kq_s: float = 0.12  # rad of elevator per rad/s of pitch rate
+        i_theta_max_rad: float = 8.0 * DEG  # authority of the pitch integrator
+        k_turn_theta_rad: float = 0.0  # pitch reference per unit (1/cos phi - 1)
+        k_turn_elevator_rad: float = 4.0 * DEG  # nose-up elevator per unit (1/cos phi - 1)
+        phi_turn_max_rad: float = 60.0 * DEG  # cap on |phi| in the feed-forward
+        elevator_trim_rad: float = 0.0
+        theta_trim_rad: float = 0.0
+        elevator_min_rad: float = -25.0 * DEG
+        elevator_max_rad: float = 25.0 * DEG
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else AltitudeHold.Params()
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero both integrators."""
+        self.i_h_rad = 0.0
+        self.i_theta_rad = 0.0
+
+    def command(self, inp: AltitudeInput) -> AltitudeOutput:
+        _check(inp, self.name)
+        p = self.params
+        turn = turn_lift_factor(inp.phi_rad, p.phi_turn_max_rad)
+        e_h = inp.h_ref_m - inp.h_m
+        theta_raw = (
+            p.theta_trim_rad
+            + p.kp_h_radpm * e_h
+            + self.i_h_rad
+            - p.kd_h_radspm * inp.h_dot_mps
+            + p.k_turn_theta_rad * turn
+        )
+        theta_ref = _clamp(theta_raw, p.theta_min_rad, p.theta_max_rad)
+        th_sat = theta_ref != theta_raw
+        di = p.ki_h_radpms * e_h * inp.dt_s
+        if abs(e_h) < p.i_h_band_m and not (th_sat and di * (theta_raw - theta_ref) > 0.0):
+            self.i_h_rad = _clamp(self.i_h_rad + di, -p.i_h_max_rad, p.i_h_max_rad)
+
+        e_th = theta_ref - inp.theta_rad
+        de_raw = (
+            p.elevator_trim_rad
+            - (p.kp_theta * e_th + self.i_theta_rad)
+            + p.kq_s * inp.q_radps
+            - p.k_turn_elevator_rad * turn
+        )
+        elevator = _clamp(de_raw, p.elevator_min_rad, p.elevator_max_rad)
+        de_sat = elevator != de_raw
+        di = p.ki_theta_ps * e_th * inp.dt_s  # moves the elevator by -di
+        if not (de_sat and -di * (de_raw - elevator) > 0.0):
+            self.i_theta_rad = _clamp(self.i_theta_rad + di, -p.i_theta_max_rad, p.i_theta_max_rad)
+        return AltitudeOutput(
+            elevator_rad=elevator,
+            theta_ref_rad=theta_ref,
+            saturated=de_sat,
+            theta_ref_saturated=th_sat,
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# Airspeed hold: airspeed -> throttle
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class AirspeedInput:
+    v_ref_mps: float
+    v_mps: float
+    dt_s: float
+
+
+@dataclass(frozen=True)
+class AirspeedOutput:
+    throttle: float  # 0..1
+    saturated: bool = False
+
+
+class AirspeedHold:
+    """Airspeed hold through throttle: PI with trim feed-forward and integrator clamping.
+
+    u_raw = throttle_trim + kp_v e_v + I_v,  e_v = v_ref - v (m/s);  throttle = clamp(u_raw, 0, 1)
+    I_v_dot = ki_v e_v, except while the throttle is clamped and e_v pushes further into the
+    limit (conditional integration); I_v itself is kept within
+    [throttle_min - throttle_trim, throttle_max - throttle_trim].
+
+    (Back-calculation was tried first: with the large proportional term of a big speed error the
+    integrator was dragged to the opposite sign during saturation and the speed undershot by
+    3 m/s after the demand came back into range; conditional integration does not.)
+    """
+
+    name: ClassVar[str] = "airspeed_hold"
+
+    @dataclass(frozen=True)
+    class Params:
+        kp_per_mps: float = 0.1  # throttle per m/s of airspeed error
+        ki_per_m: float = 0.05  # throttle per (m/s * s)
+        throttle_trim: float = 0.5
+        throttle_min: float = 0.0
+        throttle_max: float = 1.0
+        anti_windup: bool = True  # False: plain integrator (for comparison only)
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else AirspeedHold.Params()
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the integrator."""
+        self.i_v = 0.0
+
+    def command(self, inp: AirspeedInput) -> AirspeedOutput:
+        _check(inp, self.name)
+        p = self.params
+        e_v = inp.v_ref_mps - inp.v_mps
+        u_raw = p.throttle_trim + p.kp_per_mps * e_v + self.i_v
+        u = _clamp(u_raw, p.throttle_min, p.throttle_max)
+        di = p.ki_per_m * e_v * inp.dt_s
+        if not p.anti_windup:
+            self.i_v += di
+        elif not (u != u_raw and di * (u_raw - u) > 0.0):
+            self.i_v = _clamp(
+                self.i_v + di, p.throttle_min - p.throttle_trim, p.throttle_max - p.throttle_trim
+            )
+        return AirspeedOutput(throttle=u, saturated=u != u_raw)
+
+
+# --------------------------------------------------------------------------------------------
+# Yaw damper and turn coordinator: yaw rate -> rudder
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class YawInput:
+    r_radps: float
+    phi_rad: float
+    airspeed_mps: float
+    dt_s: float
+
+
+@dataclass(frozen=True)
+class YawOutput:
+    rudder_rad: float  # absolute, + = nose-left moment
+    r_ref_radps: float
+    saturated: bool = False
+
+
+class YawDamper:
+    """Washed-out yaw-rate damper plus turn coordination, on the rudder.
+
+    r_ref  = g sin(phi) / V          (body yaw rate of a level coordinated turn)
+    r_w    = tau s / (tau s + 1) [r]  (washout, Tustin at the call's dt)
+    rudder = rudder_trim + k_r r_w + k_tc (r - r_ref), clamped to +-rudder_max
+
+    A positive (nose-right) yaw rate commands positive rudder, i.e. a nose-left moment: damping.
+    In a steady coordinated turn r = r_ref and the washout output decays, so the rudder returns
+    to trim; a turn with too little yaw rate (r < r_ref) gets negative (nose-right) rudder.
+    """
+
+    name: ClassVar[str] = "yaw_damper"
+
+    @dataclass(frozen=True)
+    class Params:
+        k_r_s: float = 0.25  # rad of rudder per rad/s of washed-out yaw rate
+        washout_tau_s: float = 1.0
+        k_tc_s: float = 0.1  # rad of rudder per rad/s of (r - r_ref)
+        rudder_trim_rad: float = 0.0
+        rudder_max_rad: float = 20.0 * DEG
+        v_min_mps: float = 10.0  # floor on V in r_ref
+        g_mps2: float = G_MPS2
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else YawDamper.Params()
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the washout filter."""
+        self._r_prev = 0.0
+        self._w_prev = 0.0
+        self._started = False
+
+    def command(self, inp: YawInput) -> YawOutput:
+        _check(inp, self.name)
+        p = self.params
+        if not self._started:  # start the washout from the first sample, not from a jump
+            self._r_prev, self._w_prev, self._started = inp.r_radps, 0.0, True
+        tau2 = 2.0 * p.washout_tau_s
+        a = (tau2 - inp.dt_s) / (tau2 + inp.dt_s)
+        b = tau2 / (tau2 + inp.dt_s)
+        w = a * self._w_prev + b * (inp.r_radps - self._r_prev)
+        self._r_prev, self._w_prev = inp.r_radps, w
+        r_ref = p.g_mps2 * math.sin(inp.phi_rad) / max(inp.airspeed_mps, p.v_min_mps)
+        raw = p.rudder_trim_rad + p.k_r_s * w + p.k_tc_s * (inp.r_radps - r_ref)
+        rudder = _clamp(raw, -p.rudder_max_rad, p.rudder_max_rad)
+        return YawOutput(rudder_rad=rudder, r_ref_radps=r_ref, saturated=rudder != raw)

@@ -1,0 +1,56 @@
+"""Registry of the roll autopilots by name.
+
+A scenario names a roll autopilot (``lead_lag``, ``smc1``, ``sta``); :func:`make_roll_autopilot`
+builds it with the thesis's parameters, optionally overridden key by key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
+from autopilot.base import RollAutopilot
+from autopilot.roll import LeadLagAutopilot, SMC1Autopilot, STAAutopilot
+
+_BUILTIN: dict[str, type] = {
+    LeadLagAutopilot.name: LeadLagAutopilot,
+    SMC1Autopilot.name: SMC1Autopilot,
+    STAAutopilot.name: STAAutopilot,
+}
+
+
+def roll_names() -> list[str]:
+    """Names of the registered roll autopilots."""
+    return list(_BUILTIN)
+
+
+def roll_class(name: str) -> type:
+    """The class implementing a roll autopilot; unknown names raise ``KeyError``."""
+    if name not in _BUILTIN:
+        raise KeyError(f"unknown roll autopilot {name!r}; known: {', '.join(roll_names())}")
+    return _BUILTIN[name]
+
+
+def roll_params_class(name: str) -> type:
+    """The frozen parameter dataclass of a roll autopilot."""
+    return roll_class(name).Params
+
+
+def make_roll_autopilot(name: str, overrides: Mapping[str, Any] | None = None) -> RollAutopilot:
+    """Build a roll autopilot by name with the thesis's defaults, replacing the given parameters.
+
+    Unknown names or parameter names raise ``KeyError`` listing the valid ones.
+    """
+    cls = roll_class(name)
+    params = cls.Params()
+    if overrides:
+        valid = {f.name for f in dataclasses.fields(params)}
+        unknown = sorted(set(overrides) - valid)
+        if unknown:
+            raise KeyError(
+                f"roll autopilot {name!r} has no parameter(s) {', '.join(unknown)}; "
+                f"valid: {', '.join(sorted(valid))}"
+            )
+        params = dataclasses.replace(params, **dict(overrides))
+    return cls(params)

@@ -1,0 +1,247 @@
+"""Roll autopilots of the thesis: lead-lag (4.4), first-order SMC (B.8)-(B.18), super-twisting
+(B.27)-(B.30) / (5.30) with the bounded integrator of (2.37).
+
+Every autopilot maps a :class:`~autopilot.base.RollInput` (phi_ref, phi, p in rad and rad/s, dt in
+s, airspeed in m/s) to a :class:`~autopilot.base.RollOutput` whose ``delta_a_rad`` is bounded by
+``params.delta_a_max_rad`` (5 deg by default: the thesis limits the aileron command of the roll
+autopilot to +-5 deg, Appendix B and section 5.2.2.1). A positive delta_a gives a positive
+(right-wing-down) rolling moment, Cl_da = +0.3707/rad (Table B.1).
+
+Sign of the sliding variable (see docs/equations/autopilot.md): both sliding-mode autopilots use
+``s_a = C_s (phi - phi_ref) + p`` as printed in (B.8) and (B.27). On ``s_a = 0`` this gives
+``p = C_s (phi_ref - phi)``, a stable first-order roll response with time constant 1/C_s, and
+with b(t, x) = a_1delta > 0 the control ``delta_a = -(...) sgn(s_a)`` drives ``s_a`` to zero.
+Chapter 5 writes ``s_a = C_s phi_E + p`` with ``phi_E = phi_ref - phi`` (5.16), which on
+``s_a = 0`` gives ``p = -C_s phi_E``: the roll angle would run away from its reference. The
+Chapter 5 form is therefore read as ``s_a = -C_s phi_E + p`` (identical to (B.27)).
+
+Units of the thesis's STA gains (Table 5.2): with s_a in rad/s and b(t, x) ~ 320-488 rad/s^2 per
+rad of aileron, lambda = 3 and K = 0.5 applied in radians give an inner-loop gain about 20 times
+above what the servo (A.1) and the 23 ms delay tolerate (delta_a limit-cycles between +-5 deg).
+Read as degrees of aileron (lambda in deg per (rad/s)^gamma, K in deg/s) the loop is smooth and
+fast, so the defaults are Table 5.2's numbers converted from degrees to radians of aileron. The
+closed-loop evidence is in tests/test_roll_autopilots.py.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from autopilot.base import RollInput, RollOutput, check_finite
+
+DEG = math.pi / 180.0
+
+# Roll control power per dynamic-pressure-free unit: a_1delta = KB * V^2 (1/(m rad)).
+# From (B.31)-(B.32): k_s = 320.76 at V_min = 30 m/s and K_S = 487.9116 at V_max = 37 m/s give
+# rho S b (C3 Cl_da + C4 Cn_da) / 2 = 320.76 / 30^2 = 487.9116 / 37^2 = 0.35640 1/(m rad).
+KB_THESIS = 320.76 / 30.0**2
+
+
+def _check(inp: RollInput, who: str) -> None:
+    check_finite(inp, who)
+    if inp.dt_s <= 0.0:
+        raise ValueError(f"{who}: dt_s={inp.dt_s!r} must be > 0")
+
+
+def _clamp(x: float, limit: float) -> tuple[float, bool]:
+    if x > limit:
+        return limit, True
+    if x < -limit:
+        return -limit, True
+    return x, False
+
+
+def _smooth_sign(s: float, eps: float) -> float:
+    """Boundary-layer sign s / (|s| + eps) of section 2.1.6.1 / (5.30); pure sign if eps == 0."""
+    if eps <= 0.0:
+        return math.copysign(1.0, s) if s != 0.0 else 0.0
+    return s / (abs(s) + eps)
+
+
+# --------------------------------------------------------------------------------------------
+# Lead-lag (4.4)
+# --------------------------------------------------------------------------------------------
+
+
+def _tustin_first_order(b1: float, b0: float, a0: float, dt: float) -> tuple[float, float, float]:
+    """Tustin (bilinear, s = (2/T)(z-1)/(z+1)) discretisation of (b1 s + b0)/(s + a0).
+
+    Returns (B0, B1, A1) of y[k] = B0 x[k] + B1 x[k-1] - A1 y[k-1].
+    """
+    c = 2.0 / dt
+    den = c + a0
+    return (b1 * c + b0) / den, (b0 - b1 * c) / den, (a0 - c) / den
+
+
+class LeadLagAutopilot:
+    """Lead-lag roll autopilot (4.4), K(s) = (2.646 s + 20)(s + 1) / ((s + 52.92)(s + 0.1)).
+
+    Input is the roll error phi_E = phi_ref - phi (rad), output delta_a (rad): K(s) is taken as
+    rad of aileron per rad of roll error (the thesis gives no units; the DC gain is 3.78, the
+    high-frequency gain 2.646). ``gain`` scales K(s) (1.0 = thesis). The two factors are
+    discretised separately by Tustin at the call's dt (coefficients are recomputed when dt
+    changes): a lead section (2.646 s + 20)/(s + 52.92) followed by the lag section
+    (s + 1)/(s + 0.1), written in parallel form 1 + 0.9/(s + 0.1). Anti-windup: while the output
+    is clamped at +-delta_a_max, the leaky integrator 0.9/(s + 0.1) is not updated when its
+    update would push further into the limit (conditional integration).
+    """
+
+    name: ClassVar[str] = "lead_lag"
+
+    @dataclass(frozen=True)
+    class Params:
+        """Coefficients of (4.4) (rad/s for poles/zeros) and the output limit (rad)."""
+
+        lead_num_s: float = 2.646  # s-coefficient of the lead numerator (rad/rad * s)
+        lead_num_0: float = 20.0  # constant of the lead numerator (rad/rad * 1/s)
+        lead_pole_radps: float = 52.92
+        lag_zero_radps: float = 1.0
+        lag_pole_radps: float = 0.1
+        gain: float = 1.0  # dimensionless scale on K(s)
+        delta_a_max_rad: float = 5.0 * DEG
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else LeadLagAutopilot.Params()
+        self._dt: float | None = None
+        self._lead = (0.0, 0.0, 0.0)
+        self._lag = (0.0, 0.0, 0.0)
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the filter states (previous inputs and outputs of both sections)."""
+        self._e_prev = 0.0  # lead-section input at k-1 (rad)
+        self._v_prev = 0.0  # lead-section output at k-1
+        self._z_prev = 0.0  # lag-section integrator output at k-1
+
+    def _coefficients(self, dt: float) -> None:
+        if self._dt != dt:
+            p = self.params
+            self._lead = _tustin_first_order(p.lead_num_s, p.lead_num_0, p.lead_pole_radps, dt)
+            # (s + z)/(s + p) = 1 + (z - p)/(s + p): the leaky integrator (z - p)/(s + p)
+            self._lag = _tustin_first_order(
+                0.0, p.lag_zero_radps - p.lag_pole_radps, p.lag_pole_radps, dt
+            )
+            self._dt = dt
+
+    def command(self, inp: RollInput) -> RollOutput:
+        _check(inp, self.name)
+        p = self.params
+        self._coefficients(inp.dt_s)
+        e = inp.phi_ref_rad - inp.phi_rad  # phi_E (rad)
+        b0, b1, a1 = self._lead
+        v = b0 * e + b1 * self._e_prev - a1 * self._v_prev  # lead section of (4.4)
+        c0, c1, d1 = self._lag
+        z = c0 * v + c1 * self._v_prev - d1 * self._z_prev  # leaky integrator of the lag section
+        raw = p.gain * (v + z)
+        out, saturated = _clamp(raw, p.delta_a_max_rad)
+        # Anti-windup (conditional integration): while the output is clamped, the integrator
+        # keeps its previous value if its update would push further into the limit.
+        if saturated and (z - self._z_prev) * p.gain * raw > 0.0:
+            z = self._z_prev
+        self._e_prev, self._v_prev, self._z_prev = e, v, z
+        return RollOutput(delta_a_rad=out, saturated=saturated)  # no sliding variable: s = NaN
+
+
+# --------------------------------------------------------------------------------------------
+# First-order SMC (B.8)-(B.18)
+# --------------------------------------------------------------------------------------------
+
+
+class SMC1Autopilot:
+    """First-order sliding-mode roll autopilot, (B.8)-(B.18), with a boundary layer.
+
+    s_a = C_s (phi - phi_ref) + p                                              (B.8)
+    delta_a = (-C_s p - eta_p) / a_1delta - K sgn(s_a)                        (B.18)
+
+    with a_1delta = KB V^2 (B.14; KB = rho S b (C3 Cl_da + C4 Cn_da)/2 from (B.31)-(B.32)) and
+    sgn replaced by s/(|s| + eps) (section 2.1.6.1). (B.15) needs beta and r, which the roll
+    autopilot does not receive (the thesis points out that measuring beta is the weakness of this
+    design); here eta_p is the roll-damping part of (B.15) only,
+    eta_p ~= a_1delta (Cl_p / Cl_da) (b / 2V) p, the Cl_beta, Cl_r and C4 terms being left to the
+    switching term. ``k_rad`` is in rad of aileron; ``eps_radps`` in rad/s (units of s_a).
+    The thesis gives no numbers for K and eps of this design; the defaults give the thin boundary
+    layer that reproduces the chattering of Figure B.1.
+    """
+
+    name: ClassVar[str] = "smc1"
+
+    @dataclass(frozen=True)
+    class Params:
+        c_s: float = 5.0  # 1/s, Appendix B (C_s = 5)
+        k_rad: float = 2.0 * DEG  # switching gain (rad of aileron)
+        eps_radps: float = 0.05  # boundary layer on s_a (rad/s)
+        kb_per_m_rad: float = KB_THESIS  # a_1delta / V^2 (1/(m rad)), (B.31)-(B.32)
+        clp_over_clda: float = -0.5858 / 0.3707  # Table B.1
+        span_m: float = 2.0  # wing span b (m) in the damping term b/(2V)
+        v_min_mps: float = 15.0  # floor on V in a_1delta (m/s)
+        delta_a_max_rad: float = 5.0 * DEG
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else SMC1Autopilot.Params()
+
+    def reset(self) -> None:
+        """Stateless: nothing to clear."""
+
+    def command(self, inp: RollInput) -> RollOutput:
+        _check(inp, self.name)
+        p = self.params
+        v = max(inp.airspeed_mps, p.v_min_mps)
+        s = p.c_s * (inp.phi_rad - inp.phi_ref_rad) + inp.p_radps  # (B.8)
+        a1 = p.kb_per_m_rad * v * v  # (B.14)
+        eta_p = a1 * p.clp_over_clda * p.span_m / (2.0 * v) * inp.p_radps  # (B.15), p-term
+        raw = (-p.c_s * inp.p_radps - eta_p) / a1 - p.k_rad * _smooth_sign(s, p.eps_radps)
+        out, saturated = _clamp(raw, p.delta_a_max_rad)  # (B.18) then the +-5 deg limit
+        return RollOutput(delta_a_rad=out, s=s, saturated=saturated)
+
+
+# --------------------------------------------------------------------------------------------
+# Super-twisting (B.27)-(B.30), (5.30), integrator law (2.37)
+# --------------------------------------------------------------------------------------------
+
+
+class STAAutopilot:
+    """Super-twisting roll autopilot, (B.27)-(B.30) with the smoothing of (5.30).
+
+    s_a = C_s (phi - phi_ref) + p                                             (B.27)
+    u = -lambda |s_a|^gamma s_a/(|s_a| + eps) + u1                            (5.30)
+    u1_dot = -u if |u| > U_S, else -K s_a/(|s_a| + eps)                       (2.37)/(5.30)
+    delta_a = clamp(u, +-delta_a_max)
+
+    u1 is integrated by forward Euler over the call's dt after u is formed. Units: s_a in
+    rad/s, ``lam`` in rad of aileron per (rad/s)^gamma, ``k`` in rad/s of aileron rate, ``eps``
+    in rad/s. Defaults: Table 5.2 (C_s 10, lambda 3, gamma 0.65, K 0.5, eps_3 0.5) with lambda
+    and K converted from degrees of aileron to radians (see the module docstring).
+    """
+
+    name: ClassVar[str] = "sta"
+
+    @dataclass(frozen=True)
+    class Params:
+        c_s: float = 10.0  # 1/s, Table 5.2
+        lam: float = 3.0 * DEG  # rad / (rad/s)^gamma, Table 5.2 (3 deg)
+        gamma: float = 0.65  # Table 5.2
+        k: float = 0.5 * DEG  # rad/s, Table 5.2 (0.5 deg/s)
+        eps: float = 0.5  # rad/s, Table 5.2 (eps_3)
+        u_s_rad: float = 5.0 * DEG  # U_S of (2.37)
+        delta_a_max_rad: float = 5.0 * DEG
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else STAAutopilot.Params()
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the integral term u1 (rad)."""
+        self.u1_rad = 0.0
+
+    def command(self, inp: RollInput) -> RollOutput:
+        _check(inp, self.name)
+        p = self.params
+        s = p.c_s * (inp.phi_rad - inp.phi_ref_rad) + inp.p_radps  # (B.27)
+        sg = _smooth_sign(s, p.eps)
+        u = -p.lam * abs(s) ** p.gamma * sg + self.u1_rad  # (5.30)
+        u1_dot = -u if abs(u) > p.u_s_rad else -p.k * sg  # (2.37)
+        self.u1_rad += u1_dot * inp.dt_s
+        out, saturated = _clamp(u, p.delta_a_max_rad)
+        return RollOutput(delta_a_rad=out, s=s, saturated=saturated)

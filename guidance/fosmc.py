@@ -1,0 +1,277 @@
+"""First-order sliding-mode (FOSMC) lateral guidance on 2-D nonlinear manifolds (thesis Chapter 3).
+
+Three laws share one structure. Each defines a manifold
+
+    sigma = chi_E + m(y),           m odd, m'(0) > 0, |m| < pi/2,
+
+and, with the kinematic model (2.50) (``phi = phi_ref``, ``u = tan(phi_ref)``)
+
+    y_dot = V sin(chi_E),   chi_E_dot = (g/V) u - chi_R_dot,
+
+its derivative is ``sigma_dot = (g/V) u - chi_R_dot + m'(y) V sin(chi_E)``. Setting
+``sigma_dot = 0`` gives the equivalent control and a boundary-layer switching term is added
+(quasi sliding mode, section 2.1.6.1):
+
+    u = (V/g) (chi_R_dot - m'(y) V sin(chi_E)) - k sigma / (|sigma| + eps),
+    phi_ref = sat(arctan(u), phi_max).
+
+=========  ==============================  =====================================  ===========
+law        m(y)                            m'(y)                                  equations
+=========  ==============================  =====================================  ===========
+sigma_z    alpha1 atan(beta1 y)            alpha1 beta1 / (1 + beta1^2 y^2)       (3.48),(3.52)
+sigma_p    alpha2 erf(beta2 y)             2 alpha2 beta2 exp(-beta2^2 y^2)/sqrt(pi)  (3.1)-(3.10)
+sigma_c    alpha3 y / (|y| + beta3)        alpha3 beta3 / (|y| + beta3)^2         (3.25)-(3.33)
+=========  ==============================  =====================================  ===========
+
+Units: alpha* in rad (dimensionless multipliers of a dimensionless function), beta1 and beta2
+in 1/m, beta3 in m, k_* dimensionless (they add to u = tan(phi_ref)), eps_* in rad (the unit
+of sigma). Corrections to the printed thesis (see docs/equations/fosmc.md): the switching term
+of (3.33) uses ``sigma_c``, not ``|sigma_c|``, in the numerator; the ``beta`` printed in the
+exponent of (3.6)-(3.10) is beta2.
+
+The parameters ``*_min``, ``v_uncertainty``, ``v_min_mps`` and ``v_max_mps`` are not used by
+``command``; they are the design-envelope values the design checker evaluates (3.18), (3.24),
+(3.41) and (3.47) with.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign
+
+_SQRT_PI = math.sqrt(math.pi)
+
+
+def _require(condition: bool, law: str, message: str) -> None:
+    if not condition:
+        raise ValueError(f"guidance law {law!r}: {message}")
+
+
+def _check_common(law: str, k_name: str, eps_name: str, params: object) -> None:
+    values = vars(params)
+    for name, value in values.items():
+        _require(math.isfinite(value), law, f"parameter {name}={value!r} is not finite")
+    k, eps, phi_max_rad = values[k_name], values[eps_name], values["phi_max_rad"]
+    _require(k >= 0.0, law, f"switching gain {k_name} must be >= 0, got {k!r}")
+    _require(eps > 0.0, law, f"boundary layer {eps_name} must be > 0, got {eps!r}")
+    _require(
+        0.0 < phi_max_rad < math.pi / 2.0,
+        law,
+        f"phi_max_rad must be in (0, pi/2), got {phi_max_rad!r}",
+    )
+
+
+class _FOSMCLaw:
+    """Shared FOSMC machinery; subclasses define the manifold m(y), its slope and the gains."""
+
+    name: ClassVar[str] = ""
+
+    # --- to be provided by subclasses -------------------------------------------------------
+    def _m(self, y_m: float) -> float:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _dm_dy(self, y_m: float) -> float:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _k_eps_phimax(self) -> tuple[float, float, float]:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    # --- common interface -------------------------------------------------------------------
+    def reset(self) -> None:
+        """FOSMC laws are static maps of the measured state: nothing to reset."""
+
+    def sigma(self, y_m: float, chi_e_rad: float) -> float:
+        """Sliding variable sigma = chi_E + m(y) (rad)."""
+        return chi_e_rad + self._m(y_m)
+
+    def manifold_chi_e(self, y_m: float) -> float:
+        """chi_E (rad) on the manifold sigma = 0 at cross-track ``y_m`` (m): chi_E = -m(y)."""
+        return -self._m(y_m)
+
+    def command(self, inp: GuidanceInput) -> GuidanceOutput:
+        """One guidance step: bounded roll reference phi_ref (rad) from (y, chi_E, V, chi_R_dot).
+
+        The roll angle of the input is not used (model (2.50) assumes phi = phi_ref).
+        """
+        inp.check_finite(self.name)
+        k, eps, phi_max = self._k_eps_phimax()
+        v = inp.v_mps
+        s = self.sigma(inp.y_m, inp.chi_e_rad)
+        # Equivalent control (3.7) / (3.30) / eq. (A) of docs/equations/fosmc.md for sigma_z:
+        # u_eq = (V/g) chi_R_dot - (V^2/g) m'(y) sin(chi_E).
+        u_eq = (v / G_MPS2) * inp.chi_r_dot_radps - (v * v / G_MPS2) * self._dm_dy(
+            inp.y_m
+        ) * math.sin(inp.chi_e_rad)
+        # Switching term with boundary layer, (3.10) / corrected (3.33).
+        u = u_eq - k * smooth_sign(s, eps)
+        phi_ref = sat(math.atan(u), phi_max)  # phi_ref = arctan(u), bounded to +-phi_max (3.20)
+        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, u=u)
+
+
+class SigmaZLaw(_FOSMCLaw):
+    """FOSMC on the earlier arctan manifold sigma_z = chi_E + alpha1 atan(beta1 y), (3.48), [55].
+
+    The thesis prints no parameter values for sigma_z. Following section 3.3 ("similar chi_E for
+    large y, similar slope near the origin") the defaults match sigma_p's defaults:
+    alpha1 pi/2 = alpha2 (so alpha1 = 0.95) and alpha1 beta1 = 2 alpha2 beta2 / sqrt(pi)
+    (so beta1 = sqrt(pi) beta2 = 0.0088623 1/m); k_z and eps_z are sigma_p's k_p and eps_p.
+    """
+
+    name: ClassVar[str] = "sigma_z"
+
+    @dataclass(frozen=True)
+    class Params:
+        """Parameters of the sigma_z law (SI; see module docstring for units)."""
+
+        alpha1: float = 0.95
+        """Manifold gain (dimensionless); large-|y| intercept course is alpha1 pi/2 rad."""
+        beta1: float = math.sqrt(math.pi) * 0.005
+        """Manifold curvature (1/m); slope of chi_E at y = 0 is alpha1 beta1 rad/m."""
+        k_z: float = 0.42
+        """Switching gain on u = tan(phi_ref) (dimensionless)."""
+        eps_z: float = 0.3
+        """Boundary-layer width (rad, unit of sigma)."""
+        phi_max_rad: float = math.pi / 4.0
+        """Roll reference bound (rad)."""
+        sigma_z_min: float = 0.15
+        """Design-check only: |sigma| at the boundary-layer edge (rad), as sigma_p_min."""
+        v_uncertainty: float = 0.1
+        """Design-check only: relative ground-speed uncertainty, (3.17)."""
+        v_min_mps: float = 28.0
+        """Design-check only: envelope minimum ground speed (m/s), (2.43)."""
+        v_max_mps: float = 38.0
+        """Design-check only: envelope maximum ground speed (m/s), (2.43)."""
+
+        def __post_init__(self) -> None:
+            law = "sigma_z"
+            _check_common(law, "k_z", "eps_z", self)
+            _require(self.alpha1 > 0.0, law, f"alpha1 must be > 0, got {self.alpha1!r}")
+            _require(self.beta1 > 0.0, law, f"beta1 must be > 0, got {self.beta1!r}")
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else self.Params()
+
+    def _m(self, y_m: float) -> float:
+        p = self.params
+        return p.alpha1 * math.atan(p.beta1 * y_m)  # (3.48)
+
+    def _dm_dy(self, y_m: float) -> float:
+        p = self.params
+        return p.alpha1 * p.beta1 / (1.0 + (p.beta1 * y_m) ** 2)  # (3.52), sign of sigma_z
+
+    def _k_eps_phimax(self) -> tuple[float, float, float]:
+        return self.params.k_z, self.params.eps_z, self.params.phi_max_rad
+
+
+class SigmaPLaw(_FOSMCLaw):
+    """FOSMC on the erf manifold sigma_p = chi_E + alpha2 erf(beta2 y), (3.1)-(3.10).
+
+    phi_ref = arctan(-(2 V^2 alpha2 beta2 exp(-beta2^2 y^2) / (g sqrt(pi))) sin(chi_E)
+                     + (V/g) chi_R_dot - k_p sigma_p / (|sigma_p| + eps_p)),   (3.10)
+    then bounded to +-phi_max. Defaults: section 3.4.
+    """
+
+    name: ClassVar[str] = "sigma_p"
+
+    @dataclass(frozen=True)
+    class Params:
+        """Parameters of the sigma_p law, section 3.4 (SI; see module docstring for units)."""
+
+        alpha2: float = 0.95 * math.pi / 2.0
+        """Manifold gain (rad): large-|y| intercept course, |alpha2| <= pi/2."""
+        beta2: float = 0.005
+        """Manifold curvature (1/m)."""
+        k_p: float = 0.42
+        """Switching gain on u = tan(phi_ref) (dimensionless)."""
+        eps_p: float = 0.3
+        """Boundary-layer width (rad, unit of sigma)."""
+        phi_max_rad: float = math.pi / 4.0
+        """Roll reference bound (rad), (3.20)."""
+        sigma_p_min: float = 0.15
+        """Design-check only: |sigma_p| at the boundary-layer edge (rad), (3.16)-(3.18), (3.24)."""
+        v_uncertainty: float = 0.1
+        """Design-check only: relative ground-speed uncertainty, (3.17)."""
+        v_min_mps: float = 28.0
+        """Design-check only: envelope minimum ground speed (m/s), (2.43)."""
+        v_max_mps: float = 38.0
+        """Design-check only: envelope maximum ground speed (m/s), (2.43)."""
+
+        def __post_init__(self) -> None:
+            law = "sigma_p"
+            _check_common(law, "k_p", "eps_p", self)
+            _require(self.alpha2 > 0.0, law, f"alpha2 must be > 0, got {self.alpha2!r}")
+            _require(self.beta2 > 0.0, law, f"beta2 must be > 0, got {self.beta2!r}")
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else self.Params()
+
+    def _m(self, y_m: float) -> float:
+        p = self.params
+        return p.alpha2 * math.erf(p.beta2 * y_m)  # (3.1)
+
+    def _dm_dy(self, y_m: float) -> float:
+        p = self.params
+        # d/dy alpha2 erf(beta2 y) = 2 alpha2 beta2 exp(-beta2^2 y^2) / sqrt(pi), (3.6)/(3.51)
+        return 2.0 * p.alpha2 * p.beta2 * math.exp(-((p.beta2 * y_m) ** 2)) / _SQRT_PI
+
+    def _k_eps_phimax(self) -> tuple[float, float, float]:
+        return self.params.k_p, self.params.eps_p, self.params.phi_max_rad
+
+
+class SigmaCLaw(_FOSMCLaw):
+    """FOSMC on the rational manifold sigma_c = chi_E + alpha3 y / (|y| + beta3), (3.25)-(3.33).
+
+    phi_ref = arctan(-(V^2 alpha3 beta3 / (g (|y| + beta3)^2)) sin(chi_E) + (V/g) chi_R_dot
+                     - k_c sigma_c / (|sigma_c| + eps_c)),   (3.33) corrected,
+    then bounded to +-phi_max. Defaults: section 3.4.
+    """
+
+    name: ClassVar[str] = "sigma_c"
+
+    @dataclass(frozen=True)
+    class Params:
+        """Parameters of the sigma_c law, section 3.4 (SI; see module docstring for units)."""
+
+        alpha3: float = 0.97 * math.pi / 2.0
+        """Manifold gain (rad): large-|y| intercept course, |alpha3| <= pi/2."""
+        beta3: float = 120.0
+        """Manifold half-value distance (m): chi_E = -alpha3/2 at |y| = beta3."""
+        k_c: float = 0.35
+        """Switching gain on u = tan(phi_ref) (dimensionless)."""
+        eps_c: float = 0.4
+        """Boundary-layer width (rad, unit of sigma)."""
+        phi_max_rad: float = math.pi / 4.0
+        """Roll reference bound (rad), (3.43)."""
+        sigma_c_min: float = 0.15
+        """Design-check only: |sigma_c| at the boundary-layer edge (rad), (3.40)-(3.41), (3.47)."""
+        v_uncertainty: float = 0.1
+        """Design-check only: relative ground-speed uncertainty, (3.17)."""
+        v_min_mps: float = 28.0
+        """Design-check only: envelope minimum ground speed (m/s), (2.43)."""
+        v_max_mps: float = 38.0
+        """Design-check only: envelope maximum ground speed (m/s), (2.43)."""
+
+        def __post_init__(self) -> None:
+            law = "sigma_c"
+            _check_common(law, "k_c", "eps_c", self)
+            _require(self.alpha3 > 0.0, law, f"alpha3 must be > 0, got {self.alpha3!r}")
+            _require(self.beta3 > 0.0, law, f"beta3 must be > 0, got {self.beta3!r}")
+
+    def __init__(self, params: Params | None = None) -> None:
+        self.params = params if params is not None else self.Params()
+
+    def _m(self, y_m: float) -> float:
+        p = self.params
+        return p.alpha3 * y_m / (abs(y_m) + p.beta3)  # (3.25)
+
+    def _dm_dy(self, y_m: float) -> float:
+        p = self.params
+        # d/dy alpha3 y/(|y|+beta3) = alpha3 beta3/(|y|+beta3)^2 (for y != 0 and by continuity
+        # at 0), as printed in (3.29).
+        return p.alpha3 * p.beta3 / (abs(y_m) + p.beta3) ** 2
+
+    def _k_eps_phimax(self) -> tuple[float, float, float]:
+        return self.params.k_c, self.params.eps_c, self.params.phi_max_rad

@@ -1,0 +1,112 @@
+"""Chapter 4: real-twisting (RTA) lateral guidance with autopilot lag and curvature feed-forward.
+
+The outer loop sees the kinematics (2.50) extended by the first-order roll lag (4.1)-(4.3),
+``phi_dot = (phi_ref - phi) / tau``. On the manifold (4.5)
+
+    s = chi_E + alpha * atan(beta * y)      (wrapped to [-pi, pi], see rta_sigma)  (4.5)
+
+the roll reference appears in s_ddot (relative degree two), so the real-twisting law (2.29)
+is applied to s and to its derivative, computed analytically from the kinematics and the
+measured roll angle (4.8):
+
+    s_dot = g/V tan(phi) - chi_R_dot + alpha*beta*V*sin(chi_E) / (1 + beta^2 y^2)   (4.8)
+
+    phi_ref = -r1 * s/(|s| + eps1) - r2 * s_dot/(|s_dot| + eps2)
+              + atan(V * chi_R_dot / g)                                             (4.19)
+
+bounded to +-phi_max. Units: s in rad, s_dot in rad/s, r1 and r2 in rad (the thesis prints
+them as 35 and 10 *degrees*: (4.15) r1 + r2 <= phi_max = 45 deg only holds in degrees), eps1
+in rad, eps2 in rad/s, tau in s. See docs/equations/rta.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign
+
+
+def rta_sigma(alpha: float, beta: float, y_m: float, chi_e_rad: float) -> float:
+    """Sliding variable s = chi_E + alpha atan(beta y) (rad), (4.5)/(5.3), wrapped to [-pi, pi].
+
+    chi_E is an angle, so s is taken modulo 2 pi: with a reversed heading far from the path
+    (chi_E near +-pi, |alpha atan(beta y)| near alpha pi/2) the unwrapped s exceeds pi and the
+    law would turn the long way round. ``math.remainder`` keeps s odd in (y, chi_E) (ties at
+    exactly +-pi keep their sign). Inside |s| < pi (all normal operation) nothing changes.
+    """
+    return math.remainder(chi_e_rad + alpha * math.atan(beta * y_m), 2.0 * math.pi)
+
+
+def rta_sigma_dot(
+    alpha: float,
+    beta: float,
+    y_m: float,
+    chi_e_rad: float,
+    phi_rad: float,
+    v_mps: float,
+    chi_r_dot_radps: float,
+) -> float:
+    """Analytic s_dot (rad/s) along the kinematics (4.3), eq. (4.8)/(5.5)."""
+    return (
+        G_MPS2 / v_mps * math.tan(phi_rad)
+        - chi_r_dot_radps
+        + alpha * beta * v_mps * math.sin(chi_e_rad) / (1.0 + (beta * y_m) ** 2)
+    )
+
+
+class RTALaw:
+    """Real-twisting guidance law with roll-lag model and feed-forward, eq. (4.19)."""
+
+    name: ClassVar[str] = "rta"
+
+    @dataclass(frozen=True)
+    class Params:
+        """Parameters of the Chapter 4 law; defaults from Table 4.1 and section 4.2.2.
+
+        alpha: manifold gain (dimensionless), |alpha| <= 1 keeps |chi_E| < 90 deg (4.5).
+        beta: manifold slope (1/m).
+        r1_rad, r2_rad: twisting gains (rad of roll reference); thesis 35 deg and 10 deg.
+        tau_s: roll-loop lag (s) of (4.1); used by the design checker ((4.16), (4.17)).
+        eps1: boundary layer on s (rad); eps2: boundary layer on s_dot (rad/s) (4.18).
+        phi_max_rad: roll reference bound (rad), 45 deg.
+        v_min_mps, v_max_mps: ground-speed envelope of the design (m/s), 28-38 m/s.
+        feedforward: add the curvature feed-forward atan(V chi_R_dot / g) of (4.19).
+        """
+
+        alpha: float = 0.8
+        beta: float = 0.008
+        r1_rad: float = math.radians(35.0)
+        r2_rad: float = math.radians(10.0)
+        tau_s: float = 0.4
+        eps1: float = 0.20
+        eps2: float = 0.25
+        phi_max_rad: float = math.pi / 4.0
+        v_min_mps: float = 28.0
+        v_max_mps: float = 38.0
+        feedforward: bool = True
+
+    def __init__(self, params: RTALaw.Params | None = None) -> None:
+        self.params = params if params is not None else RTALaw.Params()
+
+    def reset(self) -> None:
+        """The law is static (no internal state)."""
+
+    def manifold_chi_e(self, y_m: float) -> float:
+        """chi_E on s = 0 (4.6): -alpha atan(beta y) (rad)."""
+        return -self.params.alpha * math.atan(self.params.beta * y_m)
+
+    def command(self, inp: GuidanceInput) -> GuidanceOutput:
+        """One step of (4.19); returns phi_ref (rad) bounded to +-phi_max, s and s_dot."""
+        inp.check_finite(self.name)
+        p = self.params
+        s = rta_sigma(p.alpha, p.beta, inp.y_m, inp.chi_e_rad)  # (4.5)
+        s_dot = rta_sigma_dot(  # (4.8)
+            p.alpha, p.beta, inp.y_m, inp.chi_e_rad, inp.phi_rad, inp.v_mps, inp.chi_r_dot_radps
+        )
+        u = -p.r1_rad * smooth_sign(s, p.eps1) - p.r2_rad * smooth_sign(s_dot, p.eps2)  # (4.18)
+        if p.feedforward:
+            u += math.atan(inp.v_mps * inp.chi_r_dot_radps / G_MPS2)  # (4.19) feed-forward
+        phi_ref = sat(u, p.phi_max_rad)
+        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, sigma_dot=s_dot, u=u)

@@ -1,0 +1,142 @@
+"""run-scenario: outputs, determinism, sensor rates in the log, bad input, divergence (JSBSim)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from sim.cli import main
+from sim.log import NAMES
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
+LOITER = ROOT / "scenarios" / "loiter.yaml"
+
+
+def _run(tmp_path: Path, *args: str, name: str = "out") -> tuple[int, Path]:
+    out = tmp_path / name
+    code = main([*args, "--out", str(out), "--quiet"])
+    return code, out
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+def test_every_scenario_runs_shortened(tmp_path, path):
+    """Scenarios are examples: each runs (shortened) and writes a complete run folder."""
+    code, out = _run(tmp_path, str(path), "--duration", "12")
+    summary = json.loads((out / "summary.json").read_text())
+    assert code == 0, summary["reason"]
+    assert summary["status"] == "completed"
+    df = pd.read_csv(out / "run.csv")
+    assert list(df.columns) == list(NAMES)
+    assert len(df) == 12 * 50
+    for png in ("ground_track", "y_chi_e", "roll", "phase_portrait", "sliding_variable"):
+        assert (out / f"{png}.png").stat().st_size > 5000
+    assert (out / "scenario.yaml").read_text().startswith("name:")
+    assert summary["versions"]["jsbsim"]
+
+
+def test_same_seed_same_bytes_other_seed_other_noise(tmp_path):
+    a = _run(tmp_path, str(LOITER), "--duration", "8", "--no-plots", name="a")[1]
+    b = _run(tmp_path, str(LOITER), "--duration", "8", "--no-plots", name="b")[1]
+    c = _run(tmp_path, str(LOITER), "--duration", "8", "--no-plots", "--seed", "7", name="c")[1]
+    assert (a / "run.csv").read_bytes() == (b / "run.csv").read_bytes()
+    da, dc = pd.read_csv(a / "run.csv"), pd.read_csv(c / "run.csv")
+    assert not np.allclose(da["ahrs_phi_rad"], dc["ahrs_phi_rad"])
+    assert not np.allclose(da["gps_north_m"], dc["gps_north_m"])
+
+
+def test_sensor_rates_visible_in_log(tmp_path):
+    code, out = _run(tmp_path, str(LOITER), "--duration", "10", "--no-plots")
+    assert code == 0
+    df = pd.read_csv(out / "run.csv")
+    t = df["t_s"].to_numpy()
+    for col in ("gps_north_m", "gps_east_m", "gps_vn_mps", "gps_course_rad"):
+        changes = t[1:][np.diff(df[col].to_numpy()) != 0]
+        # a 4 Hz GPS sampled by a 50 Hz loop changes at most once per 0.25 s ...
+        assert np.all(np.diff(changes) > 0.24 - 1e-9), col
+        # ... and does change at 4 Hz (one change per fix, 10 s -> ~40 changes)
+        assert 38 <= len(changes) <= 40, (col, len(changes))
+    for col in ("ahrs_phi_rad", "ahrs_p_radps", "ahrs_vn_mps"):
+        # the 100 Hz AHRS gives a new sample at every 50 Hz loop step
+        assert np.all(np.diff(df[col].to_numpy()) != 0), col
+    baro_changes = np.count_nonzero(np.diff(df["baro_alt_m"].to_numpy()) != 0)
+    assert 98 <= baro_changes <= 100  # 10 Hz
+    # guidance saw the GPS: its cross-track input steps at the GPS rate (Figure 3.6)
+    y_changes = np.count_nonzero(np.diff(df["y_m"].to_numpy()) != 0)
+    assert y_changes <= 41
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "sim.cli", *args], capture_output=True,
+                          text=True, cwd=ROOT, timeout=300)
+
+
+@pytest.mark.parametrize(
+    "content, key",
+    [
+        ("name: x\nduration_s: [1, 2\n", "line"),  # YAML syntax error
+        (None, "bogus_key"),  # unknown key
+        (None, "wind.speed_mps"),  # out of range
+        (None, "duration_s"),  # wrong type
+    ],
+    ids=["yaml-syntax", "unknown-key", "out-of-range", "wrong-type"],
+)
+def test_bad_input_exit_2_names_file_and_key(tmp_path, content, key):
+    text = LOITER.read_text()
+    if content is None:
+        content = {
+            "bogus_key": text + "bogus_key: 1\n",
+            "wind.speed_mps": text.replace("speed_mps: 4", "speed_mps: -3"),
+            "duration_s": text.replace("duration_s: 240", "duration_s: long"),
+        }[key]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(content)
+    out = tmp_path / "run"
+    proc = _cli(str(bad), "--out", str(out))
+    assert proc.returncode == 2, proc.stderr
+    assert "bad.yaml" in proc.stderr
+    assert key in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not out.exists()
+
+
+def test_missing_file_and_bad_set(tmp_path):
+    proc = _cli(str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "r"))
+    assert proc.returncode == 2 and "nope.yaml" in proc.stderr and "Traceback" not in proc.stderr
+    proc = _cli(str(LOITER), "--set", "wind.speed_mps=999", "--out", str(tmp_path / "r"))
+    assert proc.returncode == 2 and "wind.speed_mps" in proc.stderr
+    proc = _cli(str(LOITER), "--set", "guidance.params.no_such_gain=1", "--out",
+                str(tmp_path / "r"))
+    assert proc.returncode == 2 and "no_such_gain" in proc.stderr
+    assert not (tmp_path / "r").exists()
+
+
+def test_diverging_run_keeps_log_and_states_reason(tmp_path):
+    # A pitch loop with the wrong sign: the aircraft departs and the run must say why.
+    out = tmp_path / "div"
+    proc = _cli(str(LOITER), "--set", "autopilot.altitude.kp_theta=-4", "--set",
+                "autopilot.altitude.ki_theta_ps=0", "--duration", "120", "--no-plots",
+                "--out", str(out))
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "diverged"
+    assert any(w in summary["reason"] for w in ("ground impact", "stall", "loss of control",
+                                                "non-finite"))
+    df = pd.read_csv(out / "run.csv")
+    assert 0 < len(df) < 120 * 50
+
+
+def test_set_override_reaches_the_run(tmp_path):
+    code, out = _run(tmp_path, str(LOITER), "--duration", "4", "--no-plots", "--set",
+                     "wind.speed_mps=6", "--set", "wind.turbulence.model=none")
+    assert code == 0
+    df = pd.read_csv(out / "run.csv")
+    speed = np.hypot(df["wind_n_mps"], df["wind_e_mps"])
+    assert speed.iloc[-1] == pytest.approx(6.0, abs=0.05)
+    assert "speed_mps: 6" in (out / "scenario.yaml").read_text()

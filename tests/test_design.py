@@ -1,0 +1,206 @@
+"""Design-condition checker (guidance/design.py) and the check-design CLI (sim/check_design.py).
+
+Expected numbers are worked by hand from the printed formulas with g = 9.81 m/s^2.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from guidance.design import DesignInputError, check, laws
+from guidance.registry import names
+from sim.check_design import main
+
+G = 9.81
+
+
+def test_rta_bounds_reproduce_4_16_and_4_17() -> None:
+    rep = check("rta")
+    # (4.16) K_R = g / (V_min tau cos^2 phi_max) = 9.81 / (28 * 0.4 * 0.5) = 1.751786
+    assert rep.bound("K_R") == pytest.approx(1.751786, abs=5e-5)
+    assert rep.bound("K_R") == pytest.approx(G / (28 * 0.4 * math.cos(math.pi / 4) ** 2), rel=1e-4)
+    # (4.17) k_r = g / (V_max tau) = 9.81 / (38 * 0.4) = 0.645395
+    assert rep.bound("k_r") == pytest.approx(0.645395, abs=5e-5)
+    assert rep.bound("k_r") == pytest.approx(G / (38 * 0.4), rel=1e-4)
+
+
+def test_rta_reports_printed_bounds_that_differ() -> None:
+    rep = check("rta")
+    printed = {d.quantity: d for d in rep.discrepancies}
+    assert printed["K_R"].printed == 2.1888 and printed["k_r"].printed == 1.7658  # section 4.2.2
+    assert printed["K_R"].computed == pytest.approx(1.751786, abs=5e-5)
+    text = rep.format()
+    assert "2.1888" in text and "1.75179" in text and "1.7658" in text and "0.645395" in text
+
+
+def test_rta_envelope_c_is_the_lag_drift_at_the_roll_limit() -> None:
+    # (4.11) at y = 0, chi_E = pi, phi = -pi/4, V = 28 (a grid corner):
+    # g phi sec^2 phi / (V tau) + alpha beta g = 9.81*0.785398*2/11.2 + 0.8*0.008*9.81 = 1.438633
+    assert check("rta").bound("C_envelope") == pytest.approx(1.438633, abs=1e-5)
+
+
+def test_pigc_bounds_reproduce_5_14_and_5_15() -> None:
+    rep = check("pigc")
+    assert rep.bound("K_R") == pytest.approx(2.002041, abs=5e-5)  # 9.81 / (28 * 0.35 * 0.5)
+    assert rep.bound("k_r") == pytest.approx(0.737594, abs=5e-5)  # 9.81 / (38 * 0.35)
+    printed = {d.quantity: d.printed for d in rep.discrepancies}
+    assert printed["K_R"] == 0.9335 and printed["k_r"] == 0.7568  # section 5.2.1.1
+    # (5.8) at y = 0, chi_E = 0, phi = pi/4 is alpha beta g = 0.130473; the y-term adds at most
+    # 2 V_max^2 alpha beta^2 max_u u/(1+u^2)^2 = 0.174634, so 0.1305 <= C <= 0.3052.
+    c = rep.bound("C_envelope")
+    assert 0.130473 <= c <= 0.305107
+
+
+def test_flags_a_gain_set_violating_4_15() -> None:
+    rep = check("rta", {"r1_rad": 0.6, "r2_rad": 0.3, "c_bound": 0.1})  # 0.9 > pi/4
+    cond = rep.condition("(4.15)")
+    assert not cond.passed and cond.lhs == pytest.approx(0.9)
+    assert not rep.passed
+    # the same pair with r2 reduced to satisfy (4.15) is not flagged by (4.15)
+    assert check("rta", {"r1_rad": 0.6, "r2_rad": 0.18}).condition("(4.15)").passed
+
+
+def test_rta_admissible_ranges() -> None:
+    # with C = 0.2: r1 in (C/k_r, ((K_R + k_r) phi_max - 2C) / (2 K_R)) = (0.309888, 0.423208)
+    # and for r1 = 0.4, r2 in ((2C + r1 (K_R - k_r)) / (K_R + k_r), min(r1, phi_max - r1))
+    #   = (0.351478, 0.385398)
+    rep = check("rta", {"r1_rad": 0.4, "r2_rad": 0.37, "c_bound": 0.2})
+    r1 = rep.gain_range("r1_rad")
+    r2 = rep.gain_range("r2_rad")
+    assert (r1.low, r1.high) == pytest.approx((0.309888, 0.423208), abs=5e-6)
+    assert (r2.low, r2.high) == pytest.approx((0.351478, 0.385398), abs=5e-6)
+    assert rep.passed
+
+
+@settings(max_examples=60, deadline=None)
+@given(r1=st.floats(0.05, 0.8), r2=st.floats(0.0, 0.8))
+def test_rta_pass_iff_inside_admissible_range(r1: float, r2: float) -> None:
+    rep = check("rta", {"r1_rad": r1, "r2_rad": r2, "c_bound": 0.2})
+    rng = rep.gain_range("r2_rad")
+    inside = rng.low < r2 and (r2 < r1) and (r1 + r2 <= math.pi / 4)
+    if abs(r2 - rng.low) > 1e-9 and abs(r2 - r1) > 1e-9 and abs(r1 + r2 - math.pi / 4) > 1e-9:
+        assert rep.passed == inside
+
+
+def test_thesis_rta_and_pigc_gains_fail_with_the_formula_bounds() -> None:
+    # (2.31) with Table 4.1 and the formula bounds: k_r (r1+r2) - C = 0.5069 - C, while
+    # K_R (r1-r2) + C = 0.7644 + C: fails for any C >= 0; with the printed bounds it holds.
+    rep = check("rta", {"c_bound": 0.15})
+    assert not rep.condition("(2.31)").passed
+    assert rep.condition("(2.31)", gating=False).passed  # printed K_R, k_r, C = 0.15
+    rep = check("pigc")
+    assert not rep.condition("(2.31)").passed
+    assert rep.condition("(2.32)").passed
+
+
+def test_sigma_p_3_18_and_sigma_c_3_41() -> None:
+    base_p = {"alpha2": 0.95 * math.pi / 2, "beta2": 0.005, "eps_p": 0.3, "sigma_p_min": 0.15}
+    rep = check("sigma_p", {**base_p, "v_uncertainty": 0.1, "v_min_mps": 28, "v_max_mps": 38})
+    # (3.18): 0.42 alpha2 beta2 V^2 / (g sqrt(pi)) * (0.15 + 0.3)/0.15
+    assert rep.bound("k_p_min") == pytest.approx(0.780742, abs=1e-5)  # V = 38 m/s
+    assert rep.bound("k_p_min_at_v_min") == pytest.approx(0.423893, abs=1e-5)  # V = 28 m/s
+    base_c = {"alpha3": 0.97 * math.pi / 2, "beta3": 120.0, "eps_c": 0.4, "sigma_c_min": 0.15}
+    rep = check("sigma_c", {**base_c, "v_uncertainty": 0.1, "v_min_mps": 28, "v_max_mps": 38})
+    # (3.41): 0.21 alpha3 V^2 / (g beta3) * (0.15 + 0.4)/0.15 at V = 38
+    assert rep.bound("k_c_min") == pytest.approx(1.439128, abs=1e-5)
+
+
+def test_manifold3d_6_22() -> None:
+    over = {"alpha": 0.9, "beta": 0.01, "gamma": 0.1, "tau_s": 0.3, "k": 0.95}
+    rep = check("manifold3d", {**over, "v_uncertainty": 0.1, "v_min_mps": 28, "v_max_mps": 38})
+    # (6.21) at V = 38: tau g/(gamma V) (1 - 1/1.1) + alpha beta tau V / gamma * 0.1 = 0.173007
+    assert rep.bound("k_min") == pytest.approx(0.173007, abs=1e-5)
+    assert rep.passed
+    assert not check("manifold3d", {**over, "k": 0.1}).passed
+
+
+def test_sta_appendix_b_gains_pass_and_lambda_bound() -> None:
+    rep = check("sta", {"k": 1.75, "gamma": 0.35, "lam": 0.55})  # Appendix B, aileron in rad
+    assert rep.bound("k_s") == pytest.approx(320.76, abs=1e-3)  # (B.31), V = 30 m/s
+    assert rep.bound("K_S") == pytest.approx(487.9116, abs=1e-3)  # (B.32), V = 37 m/s
+    # (2.40): C = 182.4847 + 5 deg * 184.6152 = 198.595415 (the thesis prints 192.1511 = U_S 3 deg)
+    assert rep.bound("C") == pytest.approx(198.595415, abs=1e-5)
+    assert {d.quantity: d.printed for d in rep.discrepancies}["C"] == 192.1511
+    # (2.42): sqrt(2 (k_s K + C) K_S (1+g) / ((k_s K - C) k_s^2 (1-g))) = 0.203145
+    assert rep.bound("lambda_min") == pytest.approx(0.203145, abs=1e-5)
+    # with the printed C = 192.1511 imposed: 0.200509
+    rep_c = check("sta", {"k": 1.75, "gamma": 0.35, "lam": 0.55, "c_bound": 192.1511})
+    assert rep_c.bound("lambda_min") == pytest.approx(0.200509, abs=1e-5)
+    # (5.26): gamma < 13.368 / (320.76 * 5 deg) = 0.477572
+    assert rep.bound("gamma_max") == pytest.approx(0.477572, abs=1e-5)
+    assert rep.passed
+    assert not check("sta", {"k": 0.5, "gamma": 0.35, "lam": 0.55}).condition("(2.41)").passed
+
+
+def test_bad_input() -> None:
+    with pytest.raises(DesignInputError, match="unknown law"):
+        check("no_such_law")
+    with pytest.raises(DesignInputError, match="no parameter"):
+        check("rta", {"r3_rad": 1.0})
+    with pytest.raises(DesignInputError, match="not a number"):
+        check("pigc", {"r1_rad": "fast"})
+    with pytest.raises(DesignInputError, match="no sliding-mode design conditions"):
+        check("pd")
+
+
+def test_degree_keys_map_to_radian_fields() -> None:
+    rep = check("rta", {"r1_deg": "35", "r2_deg": 10})
+    params = dict(rep.params)
+    assert params["r1_rad"] == pytest.approx(math.radians(35.0))
+    assert params["r2_rad"] == pytest.approx(math.radians(10.0))
+
+
+def test_laws_lists_registry_and_sta() -> None:
+    assert laws() == names() + ["sta"]
+
+
+# ---------------------------------------------------------------- CLI
+
+
+def test_cli_list(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["--list"]) == 0
+    listed = capsys.readouterr().out.split()
+    assert listed == names() + ["sta"]
+
+
+def test_cli_pass(capsys: pytest.CaptureFixture[str]) -> None:
+    # pigc with r2 inside the admissible range (0.3471, 0.4538) rad
+    assert main(["pigc", "--set", "r2_rad=0.40"]) == 0
+    assert "PASS" in capsys.readouterr().out
+
+
+def test_cli_violating_set(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["rta", "--set", "r1_rad=0.6", "--set", "r2_rad=0.3"]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL" in out
+    assert any(line.strip().startswith("(4.15)") and "FAIL" in line for line in out.splitlines())
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["no_such_law"], ["rta", "--set", "bogus=1"], ["rta", "--set", "r1_rad"], [], ["pd"]],
+)
+def test_cli_bad_input_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        raise SystemExit(main(argv))
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "error" in err and "Traceback" not in err
+
+
+def test_cli_subprocess_unknown_law() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "sim.check_design", "no_such_law"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2
+    assert "unknown law 'no_such_law'" in proc.stderr
+    assert "Traceback" not in proc.stderr

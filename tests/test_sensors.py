@@ -1,0 +1,344 @@
+"""Sensor models (sim/sensors.py): timing, noise statistics, biases, seeding, GPS latency."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sim.sensors import (
+    Ahrs,
+    AhrsParams,
+    Airspeed,
+    AirspeedParams,
+    Baro,
+    BaroParams,
+    Gps,
+    GpsParams,
+    SensorParams,
+    SensorSuite,
+    period_steps,
+    wrap_pi,
+)
+
+DEG = math.pi / 180.0
+PHYSICS_HZ = 200
+
+
+@dataclass(frozen=True)
+class Truth:
+    """The attributes of sim.plant.PlantState the sensors read."""
+
+    north_m: float = 100.0
+    east_m: float = -50.0
+    altitude_m: float = 150.0
+    vn_mps: float = 30.0
+    ve_mps: float = 10.0
+    vd_mps: float = -1.0
+    airspeed_mps: float = 33.0
+    phi_rad: float = 0.3
+    theta_rad: float = 0.05
+    psi_rad: float = 0.4
+    p_radps: float = 0.1
+    q_radps: float = -0.02
+    r_radps: float = 0.05
+
+
+QUIET_AHRS = AhrsParams(
+    **{f.name: 0.0 for f in dataclasses.fields(AhrsParams) if f.name != "rate_hz"}
+)
+QUIET_GPS = GpsParams(
+    position_noise_std_m=0.0,
+    altitude_noise_std_m=0.0,
+    velocity_noise_std_mps=0.0,
+    drift_std_m=0.0,
+    altitude_drift_std_m=0.0,
+)
+
+
+# ---- timing ------------------------------------------------------------------------------
+
+
+def test_default_tick_periods():
+    suite = SensorSuite(SensorParams(), np.random.default_rng(0), PHYSICS_HZ)
+    # 200 Hz physics: AHRS 100 Hz -> 2 steps, GPS 4 Hz -> 50, baro 10 Hz -> 20, pitot 50 Hz -> 4
+    assert suite.tick_periods == {"ahrs": 2, "gps": 50, "baro": 20, "airspeed": 4}
+    assert suite.gps.push_period_steps == 2
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda rng: Ahrs(AhrsParams(rate_hz=30), rng, PHYSICS_HZ),
+        lambda rng: Gps(GpsParams(rate_hz=3), rng, PHYSICS_HZ),
+        lambda rng: Baro(BaroParams(rate_hz=15), rng, PHYSICS_HZ),
+        lambda rng: Airspeed(AirspeedParams(rate_hz=300), rng, PHYSICS_HZ),
+        lambda rng: Gps(GpsParams(), rng, PHYSICS_HZ, push_hz=30),
+    ],
+)
+def test_rate_not_dividing_physics_raises(make):
+    with pytest.raises(ValueError, match="divisor"):
+        make(np.random.default_rng(0))
+
+
+@given(st.integers(1, 2000), st.integers(1, 2000))
+def test_period_steps_iff_divides(physics_hz, rate_hz):
+    if physics_hz % rate_hz == 0:
+        assert period_steps(physics_hz, rate_hz, "x") * rate_hz == physics_hz
+    else:
+        with pytest.raises(ValueError):
+            period_steps(physics_hz, rate_hz, "x")
+
+
+def test_non_integer_rate_raises():
+    with pytest.raises(ValueError, match="integer"):
+        period_steps(200, 2.5, "x")  # type: ignore[arg-type]
+
+
+def test_sample_off_tick_raises():
+    ahrs = Ahrs(AhrsParams(), np.random.default_rng(0), PHYSICS_HZ)
+    ahrs.sample(4, Truth())
+    with pytest.raises(ValueError, match="not a tick"):
+        ahrs.sample(3, Truth())
+    gps = Gps(GpsParams(), np.random.default_rng(0), PHYSICS_HZ)
+    with pytest.raises(ValueError, match="push grid"):
+        gps.push(3, Truth())
+
+
+def test_time_from_step_count():
+    baro = Baro(BaroParams(), np.random.default_rng(0), PHYSICS_HZ)
+    assert baro.sample(20 * 12345, Truth()).t_s == 12345 * 20 / 200
+    assert baro.last.t_s == 1234.5
+
+
+# ---- noise and biases --------------------------------------------------------------------
+
+
+def test_ahrs_white_noise_std_and_zero_mean():
+    params = dataclasses.replace(
+        QUIET_AHRS,
+        attitude_noise_std_rad=0.3 * DEG,
+        rate_noise_std_radps=1.5 * DEG,
+        velocity_noise_std_mps=0.1,
+    )
+    ahrs = Ahrs(params, np.random.default_rng(3), PHYSICS_HZ)
+    truth = Truth()
+    n = 20000
+    err = np.array(
+        [
+            [m.phi_rad - truth.phi_rad, m.p_radps - truth.p_radps, m.vn_mps - truth.vn_mps]
+            for m in (ahrs.sample(2 * k, truth) for k in range(n))
+        ]
+    )
+    expected = np.array([0.3 * DEG, 1.5 * DEG, 0.1])
+    # sample std of N=20000 Gaussian draws: relative std error 1/sqrt(2N) = 0.5%; 3% is 6 sigma
+    np.testing.assert_allclose(err.std(axis=0), expected, rtol=0.03)
+    # mean: std error sigma/sqrt(N) = 0.7% of sigma; 5% of sigma is 7 sigma
+    assert np.all(np.abs(err.mean(axis=0)) < 0.05 * expected)
+
+
+def test_biases_constant_within_run_and_distributed_per_run():
+    params = dataclasses.replace(
+        QUIET_AHRS, attitude_bias_std_rad=0.5 * DEG, rate_bias_std_radps=0.2 * DEG
+    )
+    rng = np.random.default_rng(11)
+    ahrs = Ahrs(params, rng, PHYSICS_HZ)
+    truth = Truth()
+    errs = {ahrs.sample(2 * k, truth).phi_rad - truth.phi_rad for k in range(50)}
+    assert len(errs) == 1 and next(iter(errs)) != 0.0  # one constant, non-zero bias
+    assert next(iter(errs)) == pytest.approx(ahrs.bias[0], abs=1e-15)
+    # across runs the bias is N(0, 0.5 deg): 4000 draws, relative std error 1.1%; 5% is 4.4 sigma
+    biases = np.array([Ahrs(params, rng, PHYSICS_HZ).bias for _ in range(4000)])
+    assert biases[:, 0].std() == pytest.approx(0.5 * DEG, rel=0.05)
+    assert biases[:, 3].std() == pytest.approx(0.2 * DEG, rel=0.05)
+    assert np.all(biases[:, 6:] == 0.0)  # velocity bias std 0 here
+
+
+def test_baro_bias_and_climb():
+    params = BaroParams(altitude_noise_std_m=0.0, altitude_bias_std_m=2.0, climb_noise_std_mps=0.0)
+    baro = Baro(params, np.random.default_rng(5), PHYSICS_HZ)
+    truth = Truth(altitude_m=150.0, vd_mps=-2.5)
+    m1 = baro.sample(0, truth)
+    m2 = baro.sample(20, truth)
+    assert m1.altitude_m == m2.altitude_m == pytest.approx(150.0 + baro.bias_m)
+    assert baro.bias_m != 0.0
+    assert m1.climb_mps == 2.5  # climb = -vd
+
+
+def test_airspeed_noise_and_floor():
+    sensor = Airspeed(
+        AirspeedParams(noise_std_mps=0.3, bias_std_mps=0.0), np.random.default_rng(2), PHYSICS_HZ
+    )
+    values = np.array([sensor.sample(4 * k, Truth()).airspeed_mps for k in range(20000)])
+    assert values.std() == pytest.approx(0.3, rel=0.03)
+    assert values.mean() == pytest.approx(33.0, abs=0.3 * 0.05)
+    assert sensor.sample(0, Truth(airspeed_mps=0.0)).airspeed_mps >= 0.0
+
+
+def test_gps_gauss_markov_drift_statistics():
+    # tau 2 s at 4 Hz: a = exp(-0.25/2) = 0.88250; stationary std 3 m.
+    params = dataclasses.replace(QUIET_GPS, drift_std_m=3.0, drift_tau_s=2.0)
+    gps = Gps(params, np.random.default_rng(8), PHYSICS_HZ)
+    truth = Truth()
+    n = 40000
+    d = np.array([gps.sample(50 * k, truth).north_m - truth.north_m for k in range(n)])
+    # AR(1) with a = 0.8825: relative std error of the std ~ 1%; 5% is 5 sigma
+    assert d.std() == pytest.approx(3.0, rel=0.05)
+    rho = np.corrcoef(d[:-1], d[1:])[0, 1]
+    assert rho == pytest.approx(math.exp(-0.125), abs=0.01)  # 0.88250, std error ~0.001
+
+
+# ---- seeding -------------------------------------------------------------------------------
+
+
+def _run(seed: int, params: SensorParams | None = None, steps: int = 400) -> list:
+    suite = SensorSuite(params or SensorParams(), np.random.default_rng(seed), PHYSICS_HZ)
+    out = []
+    for step in range(steps):
+        truth = Truth(north_m=0.1 * step)
+        if step % suite.tick_periods["ahrs"] == 0:
+            out.append(suite.ahrs.sample(step, truth))
+            suite.gps.push(step, truth)
+        if step % suite.tick_periods["gps"] == 0:
+            out.append(suite.gps.sample(step, truth))
+        if step % suite.tick_periods["baro"] == 0:
+            out.append(suite.baro.sample(step, truth))
+        if step % suite.tick_periods["airspeed"] == 0:
+            out.append(suite.airspeed.sample(step, truth))
+    return out
+
+
+def test_same_seed_identical_different_seed_differs():
+    a, b, c = _run(42), _run(42), _run(43)
+    assert a == b
+    assert a != c
+    assert sum(x != y for x, y in zip(a, c, strict=True)) == len(a)  # every noisy sample differs
+
+
+def test_disabled_returns_truth_and_consumes_same_draws():
+    rng_on, rng_off = np.random.default_rng(9), np.random.default_rng(9)
+    on = SensorSuite(SensorParams(), rng_on, PHYSICS_HZ)
+    off = SensorSuite(SensorParams(enabled=False), rng_off, PHYSICS_HZ)
+    truth = Truth()
+    m = off.ahrs.sample(0, truth)
+    assert (m.phi_rad, m.p_radps, m.vn_mps, m.psi_rad) == (0.3, 0.1, 30.0, 0.4)
+    g = off.gps.sample(0, truth)
+    assert (g.north_m, g.east_m, g.altitude_m) == (100.0, -50.0, 150.0)
+    on.ahrs.sample(0, truth)
+    on.gps.sample(0, truth)
+    # the generators are at the same point: noise levels do not change what is drawn
+    assert rng_on.standard_normal() == rng_off.standard_normal()
+
+
+# ---- GPS latency and derived outputs --------------------------------------------------------
+
+
+def _gps_trace(latency_s: float, truth_of_step, steps: int = 800):
+    gps = Gps(
+        dataclasses.replace(QUIET_GPS, latency_s=latency_s),
+        np.random.default_rng(0),
+        PHYSICS_HZ,
+        push_hz=100,
+    )
+    out = {}
+    for step in range(steps):
+        truth = truth_of_step(step)
+        if step % 2 == 0:
+            gps.push(step, truth)
+        if step % 50 == 0:
+            out[step] = gps.sample(step, truth)
+    return gps, out
+
+
+def test_gps_latency_ramp_exact():
+    # north = step (m): the output at step k must read exactly k - lag (0.1 s = 20 steps)
+    gps, out = _gps_trace(0.1, lambda s: Truth(north_m=float(s)))
+    assert gps.lag_steps == 20 and gps.latency_s == 0.1
+    for step, m in out.items():
+        if step >= 20:
+            assert m.north_m == step - 20
+        assert m.t_s == step / 200
+
+
+def test_gps_latency_step_appears_exactly_latency_later():
+    # latency 0.3 s = 60 steps. A jump at step 190 is seen at the tick at 250 (250 - 60 = 190),
+    # a jump at step 192 is not (the tick at 250 reads step 190) and appears at 300.
+    for jump, first_seen in ((190, 250), (192, 300)):
+        _, out = _gps_trace(0.3, lambda s, j=jump: Truth(east_m=10.0 if s >= j else 0.0))
+        seen = [s for s, m in sorted(out.items()) if m.east_m == 10.0]
+        assert seen[0] == first_seen
+
+
+def test_gps_latency_rounded_to_push_grid_and_start_of_run():
+    gps = Gps(
+        dataclasses.replace(QUIET_GPS, latency_s=0.013),
+        np.random.default_rng(0),
+        PHYSICS_HZ,
+        push_hz=100,
+    )
+    assert gps.lag_steps == 2 and gps.latency_s == pytest.approx(0.01)
+    # before any push, the current truth; before enough history, the oldest pushed truth
+    _, out = _gps_trace(0.3, lambda s: Truth(north_m=float(s) + 7.0))
+    assert out[0].north_m == 7.0  # step 0: only step 0 was pushed
+    gps0 = Gps(QUIET_GPS, np.random.default_rng(0), PHYSICS_HZ)
+    assert gps0.sample(0, Truth(north_m=5.0)).north_m == 5.0
+
+
+def test_gps_ground_speed_and_course_hand_worked():
+    gps = Gps(dataclasses.replace(QUIET_GPS, latency_s=0.0), np.random.default_rng(0), PHYSICS_HZ)
+    m = gps.sample(0, Truth(vn_mps=-3.0, ve_mps=-4.0))
+    assert m.ground_speed_mps == 5.0  # 3-4-5
+    # atan2(-4, -3) = -(pi - atan(4/3)) = -(3.141593 - 0.927295) = -2.214297
+    assert m.course_rad == pytest.approx(-2.214297, abs=1e-6)
+    # due south is +pi, never -pi (wrapped to (-pi, pi])
+    assert gps.sample(50, Truth(vn_mps=-5.0, ve_mps=-0.0)).course_rad == math.pi
+
+
+@settings(max_examples=200)
+@given(
+    st.floats(-60, 60, allow_nan=False).filter(lambda v: abs(v) > 1e-3),
+    st.floats(-60, 60, allow_nan=False),
+)
+def test_course_is_wrapped_atan2(vn, ve):
+    gps = Gps(dataclasses.replace(QUIET_GPS, latency_s=0.0), np.random.default_rng(0), PHYSICS_HZ)
+    m = gps.sample(0, Truth(vn_mps=vn, ve_mps=ve))
+    assert -math.pi < m.course_rad <= math.pi
+    assert math.isclose(m.course_rad, wrap_pi(math.atan2(ve, vn)), abs_tol=1e-12)
+    assert math.isclose(m.ground_speed_mps, math.hypot(vn, ve), rel_tol=1e-12)
+
+
+def test_ahrs_angles_wrapped():
+    ahrs = Ahrs(QUIET_AHRS, np.random.default_rng(0), PHYSICS_HZ)
+    m = ahrs.sample(0, Truth(psi_rad=3 * math.pi / 2, phi_rad=-math.pi))
+    assert m.psi_rad == pytest.approx(-math.pi / 2)
+    assert m.phi_rad == math.pi
+
+
+@given(st.floats(-50.0, 50.0, allow_nan=False))
+def test_wrap_pi_range(a):
+    w = wrap_pi(a)
+    assert -math.pi < w <= math.pi
+    assert math.isclose(math.sin(w), math.sin(a), abs_tol=1e-9)
+    assert math.isclose(math.cos(w), math.cos(a), abs_tol=1e-9)
+
+
+def test_fast_built_measurements_are_ordinary_frozen_dataclasses():
+    suite = SensorSuite(SensorParams(), np.random.default_rng(1), PHYSICS_HZ)
+    truth = Truth()
+    suite.gps.push(0, truth)
+    for m in (
+        suite.ahrs.sample(0, truth),
+        suite.gps.sample(0, truth),
+        suite.baro.sample(0, truth),
+        suite.airspeed.sample(0, truth),
+    ):
+        rebuilt = dataclasses.replace(m)  # through the dataclass __init__
+        assert rebuilt == m and type(rebuilt) is type(m)
+        assert set(vars(m)) == {f.name for f in dataclasses.fields(m)}
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            m.t_s = 1.0  # type: ignore[misc]
