@@ -85,6 +85,17 @@ def main(argv: list[str] | None = None) -> None:
             plant.set_controls(tr.aileron_rad, tr.elevator_rad, tr.rudder_rad, tr.throttle)
 
     yak_loop = _median_us(loop_like, n, r)
+
+    def loop_50hz(k: int) -> None:
+        # the project's loop rates: 50 Hz control (set_controls), state read at 100 Hz (AHRS)
+        for _ in range(k // 4):
+            plant.run_steps(2)
+            plant.state()
+            plant.run_steps(2)
+            plant.state()
+            plant.set_controls(tr.aileron_rad, tr.elevator_rad, tr.rudder_rad, tr.throttle)
+
+    yak_50 = _median_us(loop_50hz, n, r)
     state_us = _median_us(lambda k: [plant.state() for _ in range(k)], n, r)
     ctrl_us = _median_us(
         lambda k: [
@@ -109,6 +120,10 @@ def main(argv: list[str] | None = None) -> None:
     print(f"  yak54 (project)       FGFDMExec.run : {yak_bare:7.2f}")
     print(f"  yak54 Plant.run_steps                : {yak_wrapped:7.2f}")
     print(f"  yak54 run+state+set every step       : {yak_loop:7.2f}")
+    print(
+        f"  yak54 50 Hz control, 100 Hz state     : {yak_50:7.2f}"
+        f"  (+{100 * (yak_50 / yak_bare - 1):.0f} % over bare run)"
+    )
     print(f"  Plant.state() alone                  : {state_us:7.2f}")
     print(f"  Plant.set_controls() alone           : {ctrl_us:7.2f}")
     print(f"  yak54 / c172x                        : {yak_bare / c172_bare:7.2f}")

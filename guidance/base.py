@@ -41,8 +41,15 @@ class GuidanceInput:
 
     def check_finite(self, law: str) -> None:
         """Raise ``ValueError`` naming the offending field if any input is NaN or infinite."""
-        for name in ("y_m", "chi_e_rad", "phi_rad", "v_mps", "chi_r_dot_radps", "curvature_1pm",
-                     "dt_s"):
+        for name in (
+            "y_m",
+            "chi_e_rad",
+            "phi_rad",
+            "v_mps",
+            "chi_r_dot_radps",
+            "curvature_1pm",
+            "dt_s",
+        ):
             value = getattr(self, name)
             if not math.isfinite(value):
                 raise ValueError(f"guidance law {law!r}: input {name}={value!r} is not finite")
@@ -107,3 +114,14 @@ def wrap_pi(angle_rad: float) -> float:
     if a <= 0.0:
         a += 2.0 * math.pi
     return a - math.pi
+
+
+def wrap_sliding(angle_rad: float) -> float:
+    """Wrap a sliding variable built on chi_E to [-pi, pi], odd-symmetric.
+
+    chi_E is an angle, so chi_E + m(y) is taken modulo 2 pi: with a reversed heading far from
+    the path (chi_E near +-pi, |m(y)| near its bound) the unwrapped value exceeds pi and the law
+    would turn the long way round (270 deg). ``math.remainder`` keeps the map odd (ties at
+    exactly +-pi keep their sign); inside |s| < pi (all normal operation) nothing changes.
+    """
+    return math.remainder(angle_rad, 2.0 * math.pi)

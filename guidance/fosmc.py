@@ -40,7 +40,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign
+from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
 
 _SQRT_PI = math.sqrt(math.pi)
 
@@ -84,8 +84,8 @@ class _FOSMCLaw:
         """FOSMC laws are static maps of the measured state: nothing to reset."""
 
     def sigma(self, y_m: float, chi_e_rad: float) -> float:
-        """Sliding variable sigma = chi_E + m(y) (rad)."""
-        return chi_e_rad + self._m(y_m)
+        """Sliding variable sigma = chi_E + m(y) (rad), wrapped to [-pi, pi] (wrap_sliding)."""
+        return wrap_sliding(chi_e_rad + self._m(y_m))
 
     def manifold_chi_e(self, y_m: float) -> float:
         """chi_E (rad) on the manifold sigma = 0 at cross-track ``y_m`` (m): chi_E = -m(y)."""

@@ -44,7 +44,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign
+from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
 
 _FEEDFORWARD_MODES = ("manifold", "thesis", "none")
 
@@ -130,7 +130,7 @@ class Manifold3DLaw:
         phi_term = phi_rad
         if p.feedforward == "manifold":
             phi_term = phi_rad - self._phi_ff(v_mps, chi_r_dot_radps)
-        return chi_e_rad + p.alpha * math.atan(p.beta * y_m) + p.gamma * phi_term
+        return wrap_sliding(chi_e_rad + p.alpha * math.atan(p.beta * y_m) + p.gamma * phi_term)
 
     def manifold_chi_e(self, y_m: float) -> float:
         """chi_E (rad) on sigma = 0 at cross-track ``y_m`` (m) on the phi = 0 slice of (6.2)."""

@@ -25,18 +25,13 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign
+from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
 
 
 def rta_sigma(alpha: float, beta: float, y_m: float, chi_e_rad: float) -> float:
-    """Sliding variable s = chi_E + alpha atan(beta y) (rad), (4.5)/(5.3), wrapped to [-pi, pi].
-
-    chi_E is an angle, so s is taken modulo 2 pi: with a reversed heading far from the path
-    (chi_E near +-pi, |alpha atan(beta y)| near alpha pi/2) the unwrapped s exceeds pi and the
-    law would turn the long way round. ``math.remainder`` keeps s odd in (y, chi_E) (ties at
-    exactly +-pi keep their sign). Inside |s| < pi (all normal operation) nothing changes.
-    """
-    return math.remainder(chi_e_rad + alpha * math.atan(beta * y_m), 2.0 * math.pi)
+    """Sliding variable s = chi_E + alpha atan(beta y) (rad), (4.5)/(5.3), wrapped to [-pi, pi]
+    (:func:`guidance.base.wrap_sliding`)."""
+    return wrap_sliding(chi_e_rad + alpha * math.atan(beta * y_m))
 
 
 def rta_sigma_dot(

@@ -53,6 +53,8 @@ SERVO_TRAVEL_RAD = 50.0 * DEG
 """Servo travel (Appendix A, Table A.2)."""
 THROTTLE_SERVO_SPAN_RAD = 100.0 * DEG
 """Throttle 0..1 maps onto the servo's -50..+50 deg."""
+TRIM_MAX_ITERATIONS = 30
+"""Newton iterations of the trim (it converges in 5-6)."""
 
 # WGS-84, for the flat-earth north/east offsets from home.
 _WGS84_A = 6378137.0
@@ -306,7 +308,7 @@ class Plant:
         self._default_integrators = [fdm[name] for name in _INTEGRATORS]
         self._bind_nodes()
         if self._cy0 is not None:
-            fdm["aero/cy0-offset"] = float(self._cy0)
+            self._node("aero/cy0-offset").set_double_value(float(self._cy0))
         self._pristine = True
 
     # ----------------------------------------------------------------------------------------
@@ -434,39 +436,35 @@ class Plant:
         # for 27 fields through object.__setattr__; this fills the instance dict directly).
         st = _new_object(PlantState)
         st.__dict__.update(
-            zip(
-                _STATE_FIELDS,
-                (
-                    t - self._t0_s,
-                    (lat - self._home_lat_rad) * self._r_m,
-                    (lon - self._home_lon_rad) * self._r_n * self._cos_lat0,
-                    -alt,
-                    alt,
-                    vn,
-                    ve,
-                    vd * FT,
-                    math.hypot(vn, ve),
-                    math.atan2(ve, vn),
-                    vt * FT,
-                    phi,
-                    theta,
-                    psi,
-                    p,
-                    q,
-                    r,
-                    alpha,
-                    beta,
-                    da,
-                    de,
-                    dr,
-                    thr,
-                    rpm,
-                    wn * FT,
-                    we * FT,
-                    wd * FT,
-                ),
-                strict=True,
-            )
+            {
+                "t_s": t - self._t0_s,
+                "north_m": (lat - self._home_lat_rad) * self._r_m,
+                "east_m": (lon - self._home_lon_rad) * self._r_n * self._cos_lat0,
+                "down_m": -alt,
+                "altitude_m": alt,
+                "vn_mps": vn,
+                "ve_mps": ve,
+                "vd_mps": vd * FT,
+                "ground_speed_mps": math.hypot(vn, ve),
+                "course_rad": math.atan2(ve, vn),
+                "airspeed_mps": vt * FT,
+                "phi_rad": phi,
+                "theta_rad": theta,
+                "psi_rad": psi,
+                "p_radps": p,
+                "q_radps": q,
+                "r_radps": r,
+                "alpha_rad": alpha,
+                "beta_rad": beta,
+                "aileron_rad": da,
+                "elevator_rad": de,
+                "rudder_rad": dr,
+                "throttle": thr,
+                "rpm": rpm,
+                "wind_n_mps": wn * FT,
+                "wind_e_mps": we * FT,
+                "wind_d_mps": wd * FT,
+            }
         )
         return st
 
@@ -499,7 +497,8 @@ class Plant:
         key = model.lower()
         if key not in types:
             raise ValueError(f"turbulence model {model!r}: expected one of {sorted(types)}")
-        levels = {"light": (3, 25.0 * FT), "moderate": (4, 50.0 * FT), "severe": (6, 75.0 * FT)}
+        kt = 1852.0 / 3600.0
+        levels = {"light": (3, 15.0 * kt), "moderate": (4, 30.0 * kt), "severe": (6, 45.0 * kt)}
         if isinstance(severity, str):
             if severity.lower() not in levels:
                 raise ValueError(f"turbulence severity {severity!r}: expected {sorted(levels)}")
@@ -508,8 +507,10 @@ class Plant:
             level = int(severity)
             if not 0 <= level <= 7:
                 raise ValueError(f"turbulence severity {severity!r}: expected 0..7")
-            w20 = {0: 0.0, 1: 0.0, 2: 0.0, 3: 25.0 * FT, 4: 50.0 * FT, 5: 62.5 * FT}.get(
-                level, 75.0 * FT
+            # JSBSim levels 1..7 = exceedance 2e-1 .. 1e-6; wind at 20 ft as MIL-F-8785C's
+            # light/moderate/severe for 3/4/6, interpolated for 5, 0 below light, 45 kt above
+            w20 = {0: 0.0, 1: 0.0, 2: 0.0, 3: 15.0 * kt, 4: 30.0 * kt, 5: 37.5 * kt}.get(
+                level, 45.0 * kt
             )
         if wind_at_20ft_mps is not None:
             w20 = float(wind_at_20ft_mps)
@@ -661,6 +662,7 @@ class Plant:
             self._freeze(True)
             self._settle()
             self._freeze(False)
+            self._set_ic(ic, 0.0, 0.0)  # the settle frames moved the longitude (earth turns)
             self._t0_s = self._n_time.get_double_value()
             res = TrimResult(v, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, self._n_rpm.get_double_value())
             self.last_trim = res
@@ -685,7 +687,7 @@ class Plant:
         try:
             r = self._residual(ic, x)
             it = 0
-            for it in range(1, 31):
+            for it in range(1, TRIM_MAX_ITERATIONS + 1):
                 jac = np.empty((6, 6))
                 for j in range(6):
                     xp = x.copy()
@@ -714,10 +716,21 @@ class Plant:
                 if np.max(np.abs(r)) < 1e-7:
                     break
             else:
+                axes = (
+                    ("udot", "m/s^2", "thrust does not balance drag (throttle)"),
+                    ("vdot", "m/s^2", "side force not balanced (bank)"),
+                    ("wdot", "m/s^2", "lift does not balance weight (alpha)"),
+                    ("pdot", "rad/s^2", "rolling moment not balanced (aileron)"),
+                    ("qdot", "rad/s^2", "pitching moment not balanced (elevator)"),
+                    ("rdot", "rad/s^2", "yawing moment not balanced (rudder)"),
+                )
+                j = int(np.argmax(np.abs(r)))
+                name, unit, why = axes[j]
                 raise TrimFailure(
-                    f"trim at {v:.2f} m/s did not converge in 30 Newton iterations: largest "
-                    f"acceleration left {np.max(np.abs(r)):.3g} (udot, vdot, wdot m/s^2; pdot, "
-                    f"qdot, rdot rad/s^2 = {np.array2string(r, precision=3)})"
+                    f"trim at {v:.2f} m/s did not converge in {TRIM_MAX_ITERATIONS} Newton "
+                    f"iterations: {why}, "
+                    f"{name} = {r[j]:.3g} {unit} left (all: udot, vdot, wdot, pdot, qdot, rdot = "
+                    f"{np.array2string(r, precision=3)})"
                 )
             self._check_range(ic, x, final=True)
             # final state: servos and rpm settled at the solution with integration frozen, then
@@ -795,7 +808,7 @@ class Plant:
         self.reset(ic2)
         tr = self.last_trim
         assert tr is not None
-        x_da = _position_from_command(tr.aileron_rad)
+        x_da = dead_zone(tr.aileron_rad)
         pd = []
         self._freeze(True)
         try:
@@ -809,6 +822,26 @@ class Plant:
             self._freeze(False)
         self._t0_s = self._n_time.get_double_value()
         return (pd[0] - pd[1]) / (2.0 * delta_rad)
+
+    def measure_climb_rate(
+        self, airspeed_mps: float, throttle: float = 1.0, ic: InitialConditions | None = None
+    ) -> float:
+        """Excess-power climb rate (m/s) at ``airspeed_mps``: (T - D) V / W = d(udot) V / g.
+
+        Trims level, freezes the integration, sets ``throttle`` (rpm settled) and takes the change
+        of the body x acceleration.
+        """
+        base = ic if ic is not None else InitialConditions()
+        tr = self.reset(InitialConditions(**{**base.__dict__, "airspeed_mps": airspeed_mps}))
+        self._freeze(True)
+        try:
+            u0 = self._n_acc[0].get_double_value() * FT
+            self.set_controls(tr.aileron_rad, tr.elevator_rad, tr.rudder_rad, throttle)
+            self._settle()
+            u1 = self._n_acc[0].get_double_value() * FT
+        finally:
+            self._freeze(False)
+        return (u1 - u0) * airspeed_mps / G0_MPS2
 
     def measure_roll_damping(
         self, airspeed_mps: float, dp_radps: float = 0.05, ic: InitialConditions | None = None
@@ -832,8 +865,8 @@ class Plant:
         return (pd[0] - pd[1]) / (2.0 * dp_radps)
 
 
-def _position_from_command(cmd: float, half_width: float = SERVO_DEAD_ZONE_RAD) -> float:
-    """Dead zone of Appendix A: position reached by a constant command."""
+def dead_zone(cmd: float, half_width: float = SERVO_DEAD_ZONE_RAD) -> float:
+    """Dead zone of Appendix A (+-0.1 deg): the position a constant command settles at."""
     if cmd > half_width:
         return cmd - half_width
     if cmd < -half_width:
@@ -888,6 +921,9 @@ def report(plant: Plant | None = None) -> str:
         f"Trim at {ic.altitude_m:.0f} m above a {ic.home_alt_msl_m:.0f} m MSL field "
         f"(rho {isa_density(h):.4f} kg/m^3):"
     )
+    lines.append(
+        "(surface and throttle columns are servo COMMANDS; positions are 0.1 deg closer to zero)"
+    )
     lines.append(" V m/s  alpha deg  theta deg   phi deg  elev deg  ail deg  rud deg  thr    rpm")
     for v in (28.0, 30.0, 33.0, 35.0, 38.0):
         t = plant.reset(InitialConditions(airspeed_mps=v))
@@ -905,6 +941,10 @@ def report(plant: Plant | None = None) -> str:
     for v in (30.0, 33.0, 37.0):
         lp = plant.measure_roll_damping(v)
         lines.append(f"roll subsidence at {v:.0f} m/s: L_p {lp:.2f} 1/s, tau {-1.0 / lp:.4f} s")
+    lines.append(
+        f"excess-power climb rate at full throttle, 30 m/s: "
+        f"{plant.measure_climb_rate(30.0):.1f} m/s"
+    )
     lines.append(
         f"1-g stall speed at {h:.0f} m MSL: {plant.stall_speed_at(h):.2f} m/s "
         f"(CL_max {CL_MAX}, alpha_stall {ALPHA_STALL_RAD / DEG:.1f} deg)"

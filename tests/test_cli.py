@@ -73,8 +73,13 @@ def test_sensor_rates_visible_in_log(tmp_path):
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "sim.cli", *args], capture_output=True,
-                          text=True, cwd=ROOT, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "sim.cli", *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
 
 
 @pytest.mark.parametrize(
@@ -111,8 +116,9 @@ def test_missing_file_and_bad_set(tmp_path):
     assert proc.returncode == 2 and "nope.yaml" in proc.stderr and "Traceback" not in proc.stderr
     proc = _cli(str(LOITER), "--set", "wind.speed_mps=999", "--out", str(tmp_path / "r"))
     assert proc.returncode == 2 and "wind.speed_mps" in proc.stderr
-    proc = _cli(str(LOITER), "--set", "guidance.params.no_such_gain=1", "--out",
-                str(tmp_path / "r"))
+    proc = _cli(
+        str(LOITER), "--set", "guidance.params.no_such_gain=1", "--out", str(tmp_path / "r")
+    )
     assert proc.returncode == 2 and "no_such_gain" in proc.stderr
     assert not (tmp_path / "r").exists()
 
@@ -120,21 +126,40 @@ def test_missing_file_and_bad_set(tmp_path):
 def test_diverging_run_keeps_log_and_states_reason(tmp_path):
     # A pitch loop with the wrong sign: the aircraft departs and the run must say why.
     out = tmp_path / "div"
-    proc = _cli(str(LOITER), "--set", "autopilot.altitude.kp_theta=-4", "--set",
-                "autopilot.altitude.ki_theta_ps=0", "--duration", "120", "--no-plots",
-                "--out", str(out))
+    proc = _cli(
+        str(LOITER),
+        "--set",
+        "autopilot.altitude.kp_theta=-4",
+        "--set",
+        "autopilot.altitude.ki_theta_ps=0",
+        "--duration",
+        "120",
+        "--no-plots",
+        "--out",
+        str(out),
+    )
     assert proc.returncode == 1, proc.stdout + proc.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "diverged"
-    assert any(w in summary["reason"] for w in ("ground impact", "stall", "loss of control",
-                                                "non-finite"))
+    assert any(
+        w in summary["reason"] for w in ("ground impact", "stall", "loss of control", "non-finite")
+    )
     df = pd.read_csv(out / "run.csv")
     assert 0 < len(df) < 120 * 50
 
 
 def test_set_override_reaches_the_run(tmp_path):
-    code, out = _run(tmp_path, str(LOITER), "--duration", "4", "--no-plots", "--set",
-                     "wind.speed_mps=6", "--set", "wind.turbulence.model=none")
+    code, out = _run(
+        tmp_path,
+        str(LOITER),
+        "--duration",
+        "4",
+        "--no-plots",
+        "--set",
+        "wind.speed_mps=6",
+        "--set",
+        "wind.turbulence.model=none",
+    )
     assert code == 0
     df = pd.read_csv(out / "run.csv")
     speed = np.hypot(df["wind_n_mps"], df["wind_e_mps"])

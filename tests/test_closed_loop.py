@@ -34,9 +34,11 @@ def test_straight_leg_200m_offset_sigma_p_sta(straight):
     df = r.log
     assert abs(df["y_m"].iloc[0]) == pytest.approx(200.0, abs=15.0)
     t10 = time_to_stay_within(df["t_s"].to_numpy(), df["true_y_m"].to_numpy(), 10.0)
-    print(f"\nstraight 200 m: true |y| < 10 m from t = {t10:.1f} s; "
-          f"max|phi_ref| {np.degrees(df['phi_ref_rad'].abs().max()):.1f} deg, "
-          f"max|delta_a| {np.degrees(df['delta_a_cmd_rad'].abs().max()):.2f} deg")
+    print(
+        f"\nstraight 200 m: true |y| < 10 m from t = {t10:.1f} s; "
+        f"max|phi_ref| {np.degrees(df['phi_ref_rad'].abs().max()):.1f} deg, "
+        f"max|delta_a| {np.degrees(df['delta_a_cmd_rad'].abs().max()):.2f} deg"
+    )
     assert t10 <= 30.0
     assert df["phi_ref_rad"].abs().max() <= 45.0 * DEG + 1e-12
     assert df["delta_a_cmd_rad"].abs().max() <= 5.0 * DEG + 1e-12
@@ -58,8 +60,10 @@ def test_orbit_400_then_250(tmp_path):
         y = seg["true_y_m"].to_numpy()
         t10 = time_to_stay_within(t, y, 10.0)
         steady = y[t >= t10 + 5.0]
-        print(f"\norbit {idx}: settled at {t10:.1f} s, steady |y| max {np.abs(steady).max():.2f} "
-              f"m, rms {np.sqrt(np.mean(steady**2)):.2f} m over {t[-1] - t10 - 5:.0f} s")
+        print(
+            f"\norbit {idx}: settled at {t10:.1f} s, steady |y| max {np.abs(steady).max():.2f} "
+            f"m, rms {np.sqrt(np.mean(steady**2)):.2f} m over {t[-1] - t10 - 5:.0f} s"
+        )
         assert math.isfinite(t10)
         assert len(steady) > 50 * 30  # at least 30 s of steady orbit on each circle
         assert np.abs(steady).max() < 10.0
@@ -85,10 +89,13 @@ def test_loiter_two_laps():
     t10 = time_to_stay_within(t, y, 10.0)
     alt_err = (df["true_alt_m"] - df["alt_ref_m"]).abs()
     v_err = (df["true_airspeed_mps"] - df["airspeed_ref_mps"]).abs()
-    print(f"\nloiter: {laps} laps, settled at {t10:.1f} s, steady max |y| "
-          f"{np.abs(y[t >= t10]).max():.2f} m, max|phi| {np.degrees(df['true_phi_rad'].abs().max()):.1f}"
-          f" deg, altitude error max {alt_err.max():.2f} m, airspeed error max "
-          f"{v_err[df['t_s'] > 5].max():.2f} m/s")
+    phi_max_deg = np.degrees(df["true_phi_rad"].abs().max())
+    print(
+        f"\nloiter: {laps} laps, settled at {t10:.1f} s, steady max |y| "
+        f"{np.abs(y[t >= t10]).max():.2f} m, max|phi| {phi_max_deg:.1f}"
+        f" deg, altitude error max {alt_err.max():.2f} m, airspeed error max "
+        f"{v_err[df['t_s'] > 5].max():.2f} m/s"
+    )
     assert laps >= 2
     assert t10 < 30.0
     assert np.abs(y[t >= t10]).max() < 10.0

@@ -153,7 +153,7 @@ def test_times_consistent_with_thesis_flights(name, y0, y_tol, t_thesis):
 # with sigma_p took ~50 s to get under 5 m, which the kinematic loop reproduces (50.8 s) only when
 # the law turns the short way. Laws that turn the long (270 deg) way are listed here with the
 # symptom reported to their owners; strict, so the mark must go when a law is fixed.
-LONG_WAY = {"sigma_z", "sigma_p", "sigma_c", "manifold3d"}
+LONG_WAY: set[str] = set()
 
 
 @pytest.mark.parametrize(

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sim.plant import (
     ALPHA_STALL_RAD,
@@ -106,6 +108,24 @@ def test_position_and_velocity_conventions(plant):
     assert s2.east_m - s.east_m == pytest.approx(33.0 * 2.0 * math.sin(-2.0), abs=0.3)
 
 
+@settings(max_examples=12, deadline=None)
+@given(
+    north=st.floats(-5000.0, 5000.0),
+    east=st.floats(-5000.0, 5000.0),
+    course=st.floats(-math.pi + 1e-6, math.pi),
+    lat=st.floats(-60.0, 60.0),
+)
+def test_initial_position_round_trip(plant, north, east, course, lat):
+    """Home-relative north/east/course in = out (flat-earth offsets on WGS-84 radii)."""
+    ic = InitialConditions(home_lat_deg=lat, north_m=north, east_m=east, course_rad=course)
+    plant.reset(ic, trim=False)
+    s = plant.state()
+    assert s.north_m == pytest.approx(north, abs=0.01)
+    assert s.east_m == pytest.approx(east, abs=0.01)
+    assert s.altitude_m == pytest.approx(150.0, abs=1e-6)
+    assert math.remainder(s.psi_rad - course, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+
+
 def test_steady_wind_from_convention(plant):
     tr = plant.reset(InitialConditions(airspeed_mps=33.0))
     plant.set_controls(tr.aileron_rad, tr.elevator_rad, tr.rudder_rad, tr.throttle)
@@ -163,6 +183,25 @@ def test_turbulence_seeded_and_deterministic():
     # light Dryden turbulence at 150 m AGL: sigma of the north/east wind of order 1 m/s
     wn = a[:, -3] + 4.0 * math.cos(math.radians(30.0))
     assert 0.3 < np.std(wn) < 3.0
+
+
+def test_two_instances_interleaved_are_identical():
+    """Two Plants stepped alternately in one process (JSBSim's random generator is per
+    instance): the same turbulence history as each alone."""
+    alone = _turbulence_history(21)
+    p1, p2 = Plant(), Plant()
+    rows = ([], [])
+    for p in (p1, p2):
+        tr = p.reset(InitialConditions())
+        p.set_controls(tr.aileron_rad, tr.elevator_rad, tr.rudder_rad, tr.throttle)
+        p.set_wind_from(4.0, math.radians(30.0))
+        p.set_turbulence("milspec", "light", 21)
+    for _ in range(1000):
+        for p, r in zip((p1, p2), rows, strict=True):
+            p.run_steps(2)
+            r.append(tuple(p.state().__dict__.values()))
+    assert np.array_equal(np.array(rows[0]), alone)
+    assert np.array_equal(np.array(rows[1]), alone)
 
 
 def test_tustin_turbulence_runs():
@@ -360,3 +399,26 @@ def test_state_units(plant):
     assert s.elevator_rad == pytest.approx(fdm["fcs/elevator-pos-rad"])
     digest = hashlib.sha256(np.array(list(s.__dict__.values())).tobytes()).hexdigest()
     assert len(digest) == 64
+
+
+def test_fast_state_construction_matches_the_dataclass(plant):
+    """state() fills the frozen dataclass's dict directly (speed); it must equal the normal
+    constructor's instance field by field, in field order."""
+    import dataclasses
+
+    from sim.plant import PlantState
+
+    plant.reset(InitialConditions())
+    s = plant.state()
+    names = tuple(f.name for f in dataclasses.fields(PlantState))
+    assert tuple(s.__dict__) == names
+    assert PlantState(**s.__dict__) == s
+    assert dataclasses.asdict(s) == dict(s.__dict__)
+
+
+def test_trim_non_convergence_says_which_balance_is_missing(monkeypatch):
+    import sim.plant as sp
+
+    monkeypatch.setattr(sp, "TRIM_MAX_ITERATIONS", 1)
+    with pytest.raises(TrimFailure, match=r"did not converge in 1 Newton iterations: .* left"):
+        Plant().reset(InitialConditions())

@@ -135,3 +135,41 @@ def test_banked_turn_rate_with_side_force(plant, phi_deg):
     and 10 % off to the left."""
     phi, v, ny, rate, g = _turn(plant, math.radians(phi_deg))
     assert rate == pytest.approx(g * (math.tan(phi) + ny / math.cos(phi)) / v, rel=0.01)
+
+
+def test_model_carries_table_b1_exactly():
+    """The lateral-directional functions of yak54.xml hold Table B.1's values (per rad) and the
+    section 4.4 offset; CnT_beta (-0.0045) is folded into Cn_beta: 0.1052 - 0.0045 = 0.1007."""
+    import xml.etree.ElementTree as ET
+
+    from sim.plant import default_aircraft_root
+
+    root = ET.parse(default_aircraft_root() / "yak54" / "yak54.xml").getroot()
+    values = {}
+    for fn in root.iter("function"):
+        name = fn.get("name", "")
+        v = fn.find("./product/value")
+        if v is not None:
+            values[name.split("/")[-1]] = float(v.text)
+    table_b1 = {
+        "CY_p": 0.0194,
+        "CY_r": 0.2531,
+        "CY_beta": -0.2707,
+        "Cl_beta": -0.0220,
+        "Cl_p": -0.5858,
+        "Cl_r": 0.0743,
+        "Cl_da": 0.3707,
+        "Cn_beta": 0.1052 - 0.0045,
+        "Cn_p": -0.0387,
+        "Cn_r": -0.2890,
+        "Cn_da": -0.0088,
+    }
+    for k, v in table_b1.items():
+        assert values[k] == pytest.approx(v, abs=1e-12), k
+    rate_terms = [f for f in root.iter("function") if f.get("name", "").endswith(("_p", "_r"))]
+    for f in rate_terms:  # p b/2V and r b/2V (eqs. B.5-B.7)
+        props = [p.text for p in f.iter("property")]
+        if f.get("name").split("/")[-1].startswith(("CY", "Cl", "Cn")):
+            assert "aero/bi2vel" in props, f.get("name")
+    cy0 = [p for p in root.iter("property") if p.text == "aero/cy0-offset" and p.get("value")]
+    assert float(cy0[0].get("value")) == -0.013

@@ -13,8 +13,10 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from sim.plant import DEG, InitialConditions, Plant
+from sim.plant import DEG, InitialConditions, Plant, dead_zone, dead_zone_inverse
 
 WN = 27.0
 ZETA = 48.0 / (2.0 * 27.0)
@@ -166,3 +168,22 @@ def test_standard_normalised_inputs_drive_the_servos(frozen_plant, prop, surface
         assert getattr(frozen_plant.state(), surface) == pytest.approx(4.9 * DEG, rel=1e-6)
     finally:
         fdm[prop] = 0.0
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(min_value=-0.8, max_value=0.8, allow_nan=False))
+def test_dead_zone_inverse_round_trip(x):
+    """dead_zone(dead_zone_inverse(x)) = x: every position is reachable by one command."""
+    assert dead_zone(dead_zone_inverse(x)) == pytest.approx(x, abs=1e-15)
+    assert abs(dead_zone_inverse(x)) >= abs(x)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(min_value=-1.0, max_value=1.0, allow_nan=False))
+def test_dead_zone_shape(u):
+    w = 0.1 * DEG
+    y = dead_zone(u)
+    if abs(u) <= w:
+        assert y == 0.0
+    else:
+        assert y == pytest.approx(u - math.copysign(w, u), abs=1e-15)

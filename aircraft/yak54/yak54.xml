@@ -60,7 +60,8 @@
         <orient unit="DEG"> <pitch> 0.0 </pitch> <roll> 0.0 </roll> <yaw> 0.0 </yaw> </orient>
       </thruster>
     </engine>
-    <!-- 700 ml gasoline tank at the CG (fuel burn does not move the CG). -->
+    <!-- 700 ml gasoline tank at the CG: mass only (the electric-engine representation of the
+         DLE-55 burns no fuel, which keeps the plant time-invariant; see README). -->
     <tank type="FUEL">
       <location unit="M"> <x> 0.60 </x> <y> 0.0 </y> <z> 0.0 </z> </location>
       <capacity unit="KG"> 0.52 </capacity>
