@@ -416,7 +416,19 @@ class PathManager:
     argument of :meth:`update`, never read from a clock.
     """
 
-    def __init__(self, mission: Mission, schedule: tuple[MissionChange, ...] = ()) -> None:
+    def __init__(
+        self,
+        mission: Mission,
+        schedule: tuple[MissionChange, ...] = (),
+        switch_lead_s: float = 0.0,
+    ) -> None:
+        """``switch_lead_s`` (s): turn anticipation. A segment is left when the switch point
+        (P1 onto a fillet arc, P2 off it, Figure 2.9) is less than ``switch_lead_s`` x ground
+        speed ahead, so the roll-in and roll-out lag of the inner loop is spent before the
+        curvature changes. 0 (default) switches exactly at P1/P2 as in the thesis."""
+        if not (math.isfinite(switch_lead_s) and switch_lead_s >= 0.0):
+            raise ValueError(f"switch_lead_s={switch_lead_s!r} must be >= 0 (s)")
+        self.switch_lead_s = float(switch_lead_s)
         times = [c.at_s for c in schedule]
         for i, t in enumerate(times):
             if not math.isfinite(t):
@@ -510,7 +522,8 @@ class PathManager:
         seg = plan.segments[self._segment]
         geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
         y, chi_r, curvature, dist, passed = geo(seg, north_m, east_m)
-        if passed:
+        v = math.hypot(vn_mps, ve_mps)
+        if passed or dist <= self.switch_lead_s * v:
             nxt = self._segment + 1
             if nxt >= len(plan.segments):
                 nxt = 0 if plan.cyclic else self._segment
@@ -519,7 +532,6 @@ class PathManager:
                 seg = plan.segments[nxt]
                 geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
                 y, chi_r, curvature, dist, _ = geo(seg, north_m, east_m)
-        v = math.hypot(vn_mps, ve_mps)
         chi = math.atan2(ve_mps, vn_mps) if v > 0.0 else chi_r
         return PathOutput(
             y_m=y,

@@ -24,6 +24,7 @@ mission:
     points_ne_m: [[0, 0], [1200, 0], [1200, 600], [0, 600]]
     fillet_radius_m: 200
     closed: true
+  switch_lead_s: 0.75
 guidance: {law: sigma_p, params: {}}
 autopilot:
   roll: {law: sta, params: {}}

@@ -128,8 +128,9 @@ def run(
     wind.configure(plant)
 
     mission, schedule = scenario.mission()
-    path = PathManager(mission, schedule)
-    true_path = PathManager(mission, schedule)
+    lead = scenario.mission_spec.switch_lead_s
+    path = PathManager(mission, schedule, switch_lead_s=lead)
+    true_path = PathManager(mission, schedule, switch_lead_s=lead)
     law = make_law(scenario.guidance.law, scenario.guidance_overrides())
     roll_ap = make_roll_autopilot(scenario.autopilot.roll.law, scenario.roll_overrides())
     alt_hold = AltitudeHold(scenario.altitude_params(trim))

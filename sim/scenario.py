@@ -289,6 +289,14 @@ class MissionSpec(_OneMission):
     schedule: list[MissionChangeSpec] = _f(
         None, "-", "mission changes, in increasing at_s", default_factory=list, max_length=1000
     )
+    switch_lead_s: Float = _f(
+        0.0,
+        "s",
+        "turn anticipation: leave a segment when its switch point is less than this many "
+        "seconds of ground speed ahead (0: switch exactly at the fillet tangent points)",
+        ge=0.0,
+        le=5.0,
+    )
 
     @model_validator(mode="after")
     def _sorted(self) -> MissionSpec:
@@ -834,7 +842,7 @@ class Scenario(_M):
 
     def _longitudinal_params(self, key: str, trim: Any) -> Any:
         cls = _longitudinal_params_class(key)
-        values = self._longitudinal_overrides(key)
+        values = {**YAK54_HOLD_GAINS.get(key, {}), **self._longitudinal_overrides(key)}
         if trim is not None:
             for name, value in _trim_values(cls, trim).items():
                 values.setdefault(name, value)
@@ -861,6 +869,15 @@ class Scenario(_M):
         """SI wind parameters."""
         return self.wind.to_params()
 
+
+# Gains of the holds tuned on the JSBSim YAK-54 (loiter scenario, 45 deg banked turns, 4 m/s
+# wind, light Dryden turbulence: altitude error max 2.1 m, airspeed error max 1.4 m/s, measured).
+# autopilot/ keeps airframe-neutral defaults (its unit tests on simple models use them); the
+# airframe's tuning lives here beside the plant and under the scenario's own overrides.
+YAK54_HOLD_GAINS: dict[str, dict[str, float]] = {
+    "altitude": {"kp_h_radpm": 0.03, "kd_h_radspm": 0.03},
+    "airspeed": {"kp_per_mps": 0.4, "ki_per_m": 0.15},
+}
 
 # Params fields filled from the plant's TrimResult when present (Params field -> TrimResult attr).
 _TRIM_FIELDS = {

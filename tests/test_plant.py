@@ -45,7 +45,7 @@ def test_loads_from_the_project_tree(plant):
     # never the wheel's bundled folders
     assert "site-packages" not in str(plant.fdm.get_aircraft_path())
     # model figures (aircraft/yak54/README.md)
-    assert plant.mass_kg == pytest.approx(8.5, abs=1e-6)
+    assert plant.mass_kg == pytest.approx(10.0, abs=1e-6)
     assert plant.wing_area_m2 == pytest.approx(0.80, rel=1e-6)
     assert plant.span_m == pytest.approx(2.00, rel=1e-6)
     assert plant.ixx_kgm2 == pytest.approx(0.9572, rel=1e-4)
@@ -67,7 +67,7 @@ def test_trim_and_sixty_seconds_hands_off(plant, v):
     assert 0.0 < tr.alpha_rad < 6.0 * DEG
     # banked against the side-force offset: sin(phi) = Cy0 qbar S / W (section 4.4)
     qbar = 0.5 * 1.1504 * v * v
-    assert math.sin(tr.phi_rad) == pytest.approx(0.013 * qbar * 0.8 / (8.5 * 9.796), rel=0.03)
+    assert math.sin(tr.phi_rad) == pytest.approx(0.013 * qbar * 0.8 / (10.0 * 9.796), rel=0.03)
     s0 = plant.state()
     assert s0.t_s == 0.0
     assert s0.altitude_m == pytest.approx(150.0, abs=1e-6)
@@ -310,8 +310,8 @@ def test_stall_constants_match_the_model(plant):
     assert cls[ALPHA_STALL_RAD / DEG] == pytest.approx(CL_MAX, abs=1e-6)
     assert cls[12.0] == pytest.approx(4.6 * math.radians(12.0), abs=1e-3)
     assert cls[18.0] < CL_MAX - 0.1
-    # 1-g stall speed at 650 m: sqrt(2 * 8.5 * 9.80665 / (1.1504 * 0.8 * 1.10)) = 12.83 m/s
-    assert plant.stall_speed_at(650.0) == pytest.approx(12.83, abs=0.01)
+    # 1-g stall speed at 650 m: sqrt(2 * 10.0 * 9.80665 / (1.1504 * 0.8 * 1.10)) = 13.92 m/s
+    assert plant.stall_speed_at(650.0) == pytest.approx(13.92, abs=0.01)
 
 
 def test_stall_and_recovery_stay_finite(plant):

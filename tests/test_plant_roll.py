@@ -1,7 +1,7 @@
 """Roll-axis figures of the model against the thesis and against hand-worked values.
 
 Geometry and inertia of aircraft/yak54/yak54.xml: S = 0.80 m^2, b = 2.00 m, Ixx = 0.9572 kg m^2,
-Ixz = 0 (so C3 = 1/Ixx, C4 = 0 in eq. B.12), m = 8.5 kg. Flight at 150 m above a 500 m field:
+Ixz = 0 (so C3 = 1/Ixx, C4 = 0 in eq. B.12), m = 10.0 kg. Flight at 150 m above a 500 m field:
 ISA density at 650 m: T = 288.15 - 0.0065 * 650 = 283.925 K,
 rho = 1.225 (283.925/288.15)^4.25588 = 1.1504 kg/m^3.
 """

@@ -44,7 +44,7 @@
     <ixy unit="KG*M2"> 0.0 </ixy>
     <ixz unit="KG*M2"> 0.0 </ixz>
     <iyz unit="KG*M2"> 0.0 </iyz>
-    <emptywt unit="KG"> 8.0 </emptywt>
+    <emptywt unit="KG"> 9.5 </emptywt>
     <location name="CG" unit="M"> <x> 0.60 </x> <y> 0.0 </y> <z> 0.0 </z> </location>
   </mass_balance>
 
