@@ -46,7 +46,14 @@ class RollAutopilot(Protocol):
 
 
 def check_finite(inp: Any, who: str) -> None:
-    """Raise ValueError naming the field if any numeric input is NaN or infinite."""
-    for key, value in vars(inp).items():
+    """Raise ValueError naming the field if any numeric input is NaN or infinite.
+
+    Fast path: the sum of the float fields is finite exactly when none is NaN or infinite,
+    unless finite values overflow; only then are the fields checked one by one.
+    """
+    values = vars(inp)
+    if math.isfinite(sum(v for v in values.values() if isinstance(v, float))):
+        return
+    for key, value in values.items():
         if isinstance(value, float) and not math.isfinite(value):
             raise ValueError(f"{who}: input {key}={value!r} is not finite")

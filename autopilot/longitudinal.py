@@ -25,14 +25,14 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from autopilot.base import check_finite
+
 DEG = math.pi / 180.0
 G_MPS2 = 9.81
 
 
 def _check(inp: Any, who: str) -> None:
-    for key, value in vars(inp).items():
-        if isinstance(value, float) and not math.isfinite(value):
-            raise ValueError(f"{who}: input {key}={value!r} is not finite")
+    check_finite(inp, who)
     if inp.dt_s <= 0.0:
         raise ValueError(f"{who}: dt_s={inp.dt_s!r} must be > 0")
 

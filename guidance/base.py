@@ -40,7 +40,22 @@ class GuidanceInput:
     dt_s: float = 0.02
 
     def check_finite(self, law: str) -> None:
-        """Raise ``ValueError`` naming the offending field if any input is NaN or infinite."""
+        """Raise ``ValueError`` naming the offending field if any input is NaN or infinite.
+
+        Fast path: the sum is finite exactly when no input is NaN or infinite (unless finite
+        inputs overflow, in which case the fields are checked one by one).
+        """
+        total = (
+            self.y_m
+            + self.chi_e_rad
+            + self.phi_rad
+            + self.v_mps
+            + self.chi_r_dot_radps
+            + self.curvature_1pm
+            + self.dt_s
+        )
+        if math.isfinite(total) and self.v_mps > 0.0 and self.dt_s > 0.0:
+            return
         for name in (
             "y_m",
             "chi_e_rad",

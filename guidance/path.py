@@ -156,7 +156,8 @@ _Segment = _Line | _Arc
 
 
 def _finite(*values: float) -> bool:
-    return all(math.isfinite(v) for v in values)
+    # fast path: a finite sum means no NaN/inf (an overflowing sum falls back to the full check)
+    return math.isfinite(sum(values)) or all(math.isfinite(v) for v in values)
 
 
 def _check_point(p: tuple[float, float], what: str) -> tuple[float, float]:
@@ -502,6 +503,16 @@ class PathManager:
         self._mission_index = 0
         self._next_change = 0
         self._segment = 0
+
+    def geometry(
+        self, north_m: float, east_m: float, vn_mps: float, ve_mps: float
+    ) -> tuple[float, float]:
+        """(y_m, chi_e_rad) of a position and ground velocity on the ACTIVE segment, without
+        switching or scheduling: for logging the truth beside what guidance saw."""
+        seg = self._plans[self._mission_index].segments[self._segment]
+        geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
+        y, chi_r, _, _, _ = geo(seg, north_m, east_m)
+        return y, wrap_pi(math.atan2(ve_mps, vn_mps) - chi_r)
 
     def update(
         self, north_m: float, east_m: float, vn_mps: float, ve_mps: float, t_s: float

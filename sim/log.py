@@ -56,7 +56,7 @@ COLUMNS: tuple[Column, ...] = tuple(
         ("true_r_radps", "true body yaw rate, rad/s"),
         ("true_alpha_rad", "angle of attack, rad"),
         ("true_beta_rad", "sideslip angle, rad"),
-        ("true_y_m", "cross-track error from true position on the active path segment, m"),
+        ("true_y_m", "cross-track error of the true position on the segment guidance is on, m"),
         ("true_chi_e_rad", "intercept course from true course on the active segment, rad"),
         ("wind_n_mps", "total wind north (steady + gust + turbulence; air moves TO), m/s"),
         ("wind_e_mps", "total wind east, m/s"),

@@ -33,7 +33,7 @@ from autopilot.longitudinal import (
     YawInput,
 )
 from autopilot.registry import make_roll_autopilot
-from guidance.base import GuidanceInput, GuidanceOutput, wrap_pi
+from guidance.base import GuidanceInput, GuidanceOutput
 from guidance.path import PathManager
 from guidance.registry import make_law
 from sim.log import NAMES, RunLog
@@ -130,7 +130,6 @@ def run(
     mission, schedule = scenario.mission()
     lead = scenario.mission_spec.switch_lead_s
     path = PathManager(mission, schedule, switch_lead_s=lead)
-    true_path = PathManager(mission, schedule, switch_lead_s=lead)
     law = make_law(scenario.guidance.law, scenario.guidance_overrides())
     roll_ap = make_roll_autopilot(scenario.autopilot.roll.law, scenario.roll_overrides())
     alt_hold = AltitudeHold(scenario.altitude_params(trim))
@@ -209,7 +208,9 @@ def run(
                     dt_s=dt_guid,
                 )
                 gout = law.command(ginp)
-            tp = true_path.update(truth.north_m, truth.east_m, truth.vn_mps, truth.ve_mps, t)
+            true_y, true_chi_e = path.geometry(
+                truth.north_m, truth.east_m, truth.vn_mps, truth.ve_mps
+            )
 
             # Inner loops at the control rate.
             rout = roll_ap.command(
@@ -253,8 +254,8 @@ def run(
                     truth.r_radps,
                     truth.alpha_rad,
                     truth.beta_rad,
-                    tp.y_m,
-                    wrap_pi(tp.chi_e_rad),
+                    true_y,
+                    true_chi_e,
                     truth.wind_n_mps,
                     truth.wind_e_mps,
                     truth.wind_d_mps,
