@@ -7,7 +7,7 @@ s, airspeed in m/s) to a :class:`~autopilot.base.RollOutput` whose ``delta_a_rad
 autopilot to +-5 deg, Appendix B and section 5.2.2.1). A positive delta_a gives a positive
 (right-wing-down) rolling moment, Cl_da = +0.3707/rad (Table B.1).
 
-Sign of the sliding variable (see docs/equations/autopilot.md): both sliding-mode autopilots use
+Sign of the sliding variable (see docs/equations.md): both sliding-mode autopilots use
 ``s_a = C_s (phi - phi_ref) + p`` as printed in (B.8) and (B.27). On ``s_a = 0`` this gives
 ``p = C_s (phi_ref - phi)``, a stable first-order roll response with time constant 1/C_s, and
 with b(t, x) = a_1delta > 0 the control ``delta_a = -(...) sgn(s_a)`` drives ``s_a`` to zero.

@@ -58,13 +58,19 @@ def main() -> None:
         full_w.append(full(scenario, args.duration) - setup)
     b, f = statistics.median(bare_w), statistics.median(full_w)
     steps = args.duration * scenario.rates.physics_hz
-    print(f"scenario {args.scenario}, {args.duration:.0f} s simulated at "
-          f"{scenario.rates.physics_hz} Hz physics, {scenario.rates.control_hz} Hz loop, "
-          f"median of {args.repeat}")
-    print(f"  bare JSBSim : {b:7.3f} s wall  real-time x{args.duration / b:7.1f}  "
-          f"{1e6 * b / steps:6.2f} us/physics step")
-    print(f"  full chain  : {f:7.3f} s wall  real-time x{args.duration / f:7.1f}  "
-          f"(setup {setup:.3f} s excluded)")
+    print(
+        f"scenario {args.scenario}, {args.duration:.0f} s simulated at "
+        f"{scenario.rates.physics_hz} Hz physics, {scenario.rates.control_hz} Hz loop, "
+        f"median of {args.repeat}"
+    )
+    print(
+        f"  bare JSBSim : {b:7.3f} s wall  real-time x{args.duration / b:7.1f}  "
+        f"{1e6 * b / steps:6.2f} us/physics step"
+    )
+    print(
+        f"  full chain  : {f:7.3f} s wall  real-time x{args.duration / f:7.1f}  "
+        f"(setup {setup:.3f} s excluded)"
+    )
     print(f"  ratio full / bare = {f / b:.2f}  (goal <= 1.25)")
 
 

@@ -3,7 +3,7 @@
 ``pd`` -- the conventional cross-track PD law of thesis Figure 1.2 (section 1.2.1), with the two
 modifications of refs [10, 24] the thesis names: a limited integrator active only near the path
 and nonlinear gain scheduling (here: with lateral error, through a bounded proportional term,
-and with ground speed). Form (docs/equations/baselines.md):
+and with ground speed). Form (docs/equations.md):
 
     y_s = sat(y, y_lim(V)),  chi_d = -asin(K_p y_s / (K_d V))   (approach course, u_PD = 0)
     s(chi_E) = sin(chi_E) for |chi_E| <= pi/2, else sign(wrap(chi_E - chi_d))  (short way back)

@@ -18,7 +18,7 @@ and 5.2.1.1, for example) the report lists both in ``discrepancies`` and also ev
 conditions with the printed numbers as informational (non-gating) rows.
 
 Pure Python + numpy: no file, no simulator. Units are SI and radians throughout; gains carry
-the units of their law's Params (see docs/equations/design.md).
+the units of their law's Params (see docs/equations.md).
 """
 
 from __future__ import annotations

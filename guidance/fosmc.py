@@ -25,7 +25,7 @@ sigma_c    alpha3 y / (|y| + beta3)        alpha3 beta3 / (|y| + beta3)^2       
 
 Units: alpha* in rad (dimensionless multipliers of a dimensionless function), beta1 and beta2
 in 1/m, beta3 in m, k_* dimensionless (they add to u = tan(phi_ref)), eps_* in rad (the unit
-of sigma). Corrections to the printed thesis (see docs/equations/fosmc.md): the switching term
+of sigma). Corrections to the printed thesis (see docs/equations.md): the switching term
 of (3.33) uses ``sigma_c``, not ``|sigma_c|``, in the numerator; the ``beta`` printed in the
 exponent of (3.6)-(3.10) is beta2.
 
@@ -100,7 +100,7 @@ class _FOSMCLaw:
         k, eps, phi_max = self._k_eps_phimax()
         v = inp.v_mps
         s = self.sigma(inp.y_m, inp.chi_e_rad)
-        # Equivalent control (3.7) / (3.30) / eq. (A) of docs/equations/fosmc.md for sigma_z:
+        # Equivalent control (3.7) / (3.30) / eq. (A) of docs/equations.md for sigma_z:
         # u_eq = (V/g) chi_R_dot - (V^2/g) m'(y) sin(chi_E).
         u_eq = (v / G_MPS2) * inp.chi_r_dot_radps - (v * v / G_MPS2) * self._dm_dy(
             inp.y_m

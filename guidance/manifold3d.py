@@ -16,7 +16,7 @@ switching (6.28):
     phi_E = (tau/gamma) (-(g/V) tan(phi) + chi_R_dot - alpha beta V sin(chi_E)/(1 + beta^2 y^2))
             - k sigma / (|sigma| + eps)  [+ curved-path feed-forward, see below].
 
-Curved paths (correction, see docs/equations/manifold3d.md). A steady turn needs
+Curved paths (correction, see docs/equations.md). A steady turn needs
 phi_ss = arctan(V chi_R_dot / g) (2.47) with chi_E = 0, but on sigma = 0 the term gamma phi_ss
 then forces alpha atan(beta y) = -gamma phi_ss, a steady offset y_ss = -tan(gamma phi_ss /
 alpha) / beta (-3.0 m on a 400 m orbit at 33 m/s). The thesis adds arctan(V chi_R_dot/g) to

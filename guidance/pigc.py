@@ -16,7 +16,7 @@ instead of V^2/R = V * chi_R_dot (so it holds on both arc directions and on stra
     b = g sec^2(phi) / (V tau)                                                      (5.9)
 
 Law (signs of (5.10)/(5.12), i.e. phi_E_eq = -a/b; (5.29) prints the first three terms with
-the opposite sign, which is wrong; see docs/equations/pigc.md):
+the opposite sign, which is wrong; see docs/equations.md):
 
     phi_E = -a/b - r1 s/(|s| + eps1) - r2 s_dot/(|s_dot| + eps2)
             - K_circ |chi_R_dot| s                                                  (5.13)/(5.29)

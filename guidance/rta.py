@@ -16,7 +16,7 @@ measured roll angle (4.8):
 
 bounded to +-phi_max. Units: s in rad, s_dot in rad/s, r1 and r2 in rad (the thesis prints
 them as 35 and 10 *degrees*: (4.15) r1 + r2 <= phi_max = 45 deg only holds in degrees), eps1
-in rad, eps2 in rad/s, tau in s. See docs/equations/rta.md.
+in rad, eps2 in rad/s, tau in s. See docs/equations.md.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ Pure numpy/math, used by the roll-autopilot tests (not by the flight code, which
 plant). States phi (rad), p (rad/s), r (rad/s), beta (rad) at constant airspeed V with the
 longitudinal states zero (theta = q = alpha = 0), as Appendix B assumes.
 
-Equations implemented (corrections recorded in docs/equations/autopilot.md):
+Equations implemented (corrections recorded in docs/equations.md):
 
     phi_dot  = p                                                                   (B.1)
     p_dot    = (I_z L + I_xz N) / (I_x I_z - I_xz^2)                               (B.2)

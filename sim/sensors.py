@@ -9,7 +9,7 @@ tuning figure without usable units); the defaults below are chosen so that attit
 traces look like a vibrating MEMS AHRS (tenths of a degree on attitude, about 1.5 deg/s on rates)
 and the GPS position shows the 4 Hz steps of Figure 3.6. The pitot sensor is not in the thesis's
 list: the airspeed hold needs an airspeed, so we add one (a deviation, see
-docs/equations/sensors-wind-scenario.md).
+docs/equations.md).
 
 Timing: time is an integer count of physics steps. A sensor knows ``physics_hz`` and its own
 ``rate_hz``, which must divide ``physics_hz`` (checked at construction). The loop calls

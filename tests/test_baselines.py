@@ -1,6 +1,6 @@
 """Baseline laws (guidance/baselines.py) against values worked by hand from their equations.
 
-Expected numbers were computed from the formulas written in docs/equations/baselines.md with
+Expected numbers were computed from the formulas written in docs/equations.md with
 g = 9.81 m/s^2 and V = 33 m/s, independently of the implementation.
 """
 

@@ -5,7 +5,7 @@ lag (4.3) / (5.2) with each law's tau (Table 4.1: 0.4 s, Chapter 5: 0.35 s, Chap
 rta, pigc and manifold3d. Pass criteria (issue 3): from 200 m, from 1000 m and from a 180 deg
 intercept course, y falls below 5 m and |chi_E| below 2 deg for good, without overshooting the
 path by more than 5 m, within times consistent with the thesis's flights; on a 400 m orbit the
-steady |y| stays below 2 m. Measured times are in docs/equations/path.md (run this file with
+steady |y| stays below 2 m. Measured times are in docs/equations.md (run this file with
 ``-s`` to print them).
 """
 
@@ -26,7 +26,7 @@ LAG_LAWS = {"rta": 0.4, "pigc": 0.35, "manifold3d": 0.3}  # fall-back tau if Par
 
 # scenario -> (east0 m, chi0 rad, duration s, settle-time bound s). The aircraft starts parallel
 # to a northbound line (chi_E = 0) at 200 m / 1000 m, or on the line flying the wrong way.
-# Bounds: ~1.3x the slowest law measured (docs/equations/path.md); the lower physical limit from
+# Bounds: ~1.3x the slowest law measured (docs/equations.md); the lower physical limit from
 # 1000 m is 1000/33 = 30 s of flight at a 90 deg intercept.
 SCENARIOS = {
     "200m": (200.0, 0.0, 90.0, 35.0),
