@@ -82,7 +82,7 @@ def compute(
         return float(np.nanmax(np.abs(series.to_numpy()))) if len(series) else math.nan
 
     return Metrics(
-        duration_s=float(t[-1] - t[0] + dt) if len(t) else 0.0,
+        duration_s=round(float(t[-1] - t[0] + dt), 9) if len(t) else 0.0,
         time_to_10m_s=t10,
         steady_y_rms_m=rms,
         steady_y_max_m=ymax,
