@@ -1,0 +1,39 @@
+"""A run is a function of (scenario, seed) usable from a worker process (Monte Carlo sweeps)."""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from sim.loop import run
+from sim.scenario import load_scenario, perturb
+
+ROOT = Path(__file__).resolve().parents[1]
+LOITER = ROOT / "scenarios" / "loiter.yaml"
+
+
+def _worker(args: tuple[dict, int]) -> pd.DataFrame:
+    from sim.scenario import scenario_from_dict
+
+    data, seed = args
+    return run(scenario_from_dict(data), seed=seed, duration_s=6.0).log
+
+
+def test_run_in_worker_process_equals_run_in_process():
+    sc = perturb(load_scenario(LOITER), {"wind.speed_mps": 6.0})
+    local = run(sc, seed=11, duration_s=6.0).log
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        a, b = pool.map(_worker, [(sc.to_dict(), 11), (sc.to_dict(), 12)])
+    pd.testing.assert_frame_equal(local, a, check_exact=True)
+    assert not np.array_equal(a["ahrs_phi_rad"].to_numpy(), b["ahrs_phi_rad"].to_numpy())
+
+
+def test_perturbation_is_key_by_key_and_leaves_the_original():
+    sc = load_scenario(LOITER)
+    p = perturb(sc, {"wind.speed_mps": 6.0, "wind.from_deg": 120.0})
+    assert (p.wind.speed_mps, p.wind.from_deg) == (6.0, 120.0)
+    assert (sc.wind.speed_mps, sc.wind.from_deg) == (4.0, 30.0)
+    assert p.guidance == sc.guidance
