@@ -52,6 +52,34 @@ def time_to_stay_within(t: np.ndarray, err: np.ndarray, threshold: float) -> flo
     return float(t[last + 1])
 
 
+def settle_time_s(
+    t: np.ndarray,
+    y: np.ndarray,
+    chi_e: np.ndarray,
+    y_tol_m: float = 5.0,
+    chi_tol_rad: float = math.radians(2.0),
+) -> float:
+    """First time after which |y| < y_tol and |chi_E| < chi_tol hold to the end (inf if never).
+
+    The capture criterion used against the thesis's flight times ("y below 5 m and |chi_E|
+    below 2 deg").
+    """
+    ok = (np.abs(y) < y_tol_m) & (np.abs(chi_e) < chi_tol_rad)
+    bad = np.flatnonzero(~ok)
+    if bad.size == 0:
+        return float(t[0])
+    if bad[-1] + 1 >= ok.size:
+        return math.inf
+    return float(t[bad[-1] + 1])
+
+
+def overshoot_m(y: np.ndarray) -> float:
+    """Largest excursion to the far side of the path after the peak |y| (m)."""
+    k = int(np.argmax(np.abs(y)))
+    side = math.copysign(1.0, y[k]) if y[k] != 0.0 else 1.0
+    return max(0.0, float(np.max(-side * y[k:])))
+
+
 def window(df: pd.DataFrame, t0_s: float, t1_s: float | None = None) -> pd.DataFrame:
     """Rows with t0 <= t < t1."""
     mask = df["t_s"] >= t0_s

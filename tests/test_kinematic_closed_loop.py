@@ -16,6 +16,7 @@ import math
 import numpy as np
 import pytest
 
+from analysis.metrics import overshoot_m, settle_time_s
 from guidance.base import GuidanceInput, GuidanceOutput
 from guidance.path import MissionChange, Orbit, PathManager, Waypoints
 from guidance.registry import law_class, make_law, names
@@ -56,21 +57,12 @@ CHI_TOL_RAD = math.radians(2.0)
 
 def settle_time(r, y_tol=5.0, chi_tol_rad=CHI_TOL_RAD) -> float:
     """First time after which |y| < y_tol and |chi_E| < chi_tol to the end (inf if never)."""
-    ok = (np.abs(r["y_m"]) < y_tol) & (np.abs(r["chi_e_rad"]) < chi_tol_rad)
-    bad = np.flatnonzero(~ok)
-    if bad.size == 0:
-        return float(r["t_s"][0])
-    if bad[-1] + 1 >= ok.size:
-        return math.inf
-    return float(r["t_s"][bad[-1] + 1])
+    return settle_time_s(r["t_s"], r["y_m"], r["chi_e_rad"], y_tol, chi_tol_rad)
 
 
 def overshoot(r) -> float:
     """Largest excursion to the far side of the path after the peak |y| (m)."""
-    y = r["y_m"]
-    k = int(np.argmax(np.abs(y)))
-    side = math.copysign(1.0, y[k]) if y[k] != 0.0 else 1.0
-    return max(0.0, float(np.max(-side * y[k:])))
+    return overshoot_m(r["y_m"])
 
 
 def test_settle_time_and_overshoot_helpers_can_fail():

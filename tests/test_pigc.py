@@ -15,6 +15,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from analysis.metrics import overshoot_m, settle_time_s
 from guidance.base import G_MPS2, GuidanceInput
 from guidance.path import Orbit, PathManager, Waypoints
 from guidance.pigc import PIGCLaw, pigc_a_b
@@ -179,22 +180,6 @@ V = 33.0
 TAU = 0.35  # Table 5.1
 
 
-def _overshoot(y: np.ndarray) -> float:
-    """Largest excursion to the far side of the path after the peak |y| (m)."""
-    k = int(np.argmax(np.abs(y)))
-    side = math.copysign(1.0, y[k]) if y[k] != 0.0 else 1.0
-    return max(0.0, float(np.max(-side * y[k:])))
-
-
-def _settle_time(out: dict[str, np.ndarray]) -> float:
-    ok = (np.abs(out["y_m"]) < 5.0) & (np.abs(out["chi_e_rad"]) < math.radians(2.0))
-    bad = np.flatnonzero(~ok)
-    if len(bad) == 0:
-        return 0.0
-    assert bad[-1] + 1 < len(ok), "never settled"
-    return float(out["t_s"][bad[-1] + 1])
-
-
 @pytest.mark.parametrize(
     ("y0", "chi0", "t_max"),
     [
@@ -208,10 +193,10 @@ def _settle_time(out: dict[str, np.ndarray]) -> float:
 def test_closed_loop_straight_leg(y0: float, chi0: float, t_max: float) -> None:
     path = PathManager(Waypoints(((0.0, 0.0), (1.0e5, 0.0))))
     out = simulate(PIGCLaw(), path, 0.0, y0, chi0, 150.0, KinematicConfig(V, TAU, 0.02))
-    t_settle = _settle_time(out)
+    t_settle = settle_time_s(out["t_s"], out["y_m"], out["chi_e_rad"])
     t_geometric = (abs(y0) - 5.0) / (V * math.sin(0.95 * math.pi / 2))
     assert t_geometric < t_settle < t_max
-    assert _overshoot(out["y_m"]) < 5.0
+    assert overshoot_m(out["y_m"]) < 5.0
     if abs(y0) > 500.0 and abs(chi0) > math.pi / 2:
         # reversed far from the path: the short way round (right turn for y > 0, chi_E ~ +pi;
         # s wrapped to [-pi, pi]) and never further out than a 45 deg turn diameter, 222 m

@@ -14,6 +14,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from analysis.metrics import overshoot_m, settle_time_s
 from guidance.base import GuidanceInput
 from guidance.path import Orbit, PathManager, Waypoints
 from guidance.registry import make_law
@@ -127,23 +128,6 @@ V = 33.0
 TAU = 0.4  # Table 4.1
 
 
-def _overshoot(y: np.ndarray) -> float:
-    """Largest excursion to the far side of the path after the peak |y| (m)."""
-    k = int(np.argmax(np.abs(y)))
-    side = math.copysign(1.0, y[k]) if y[k] != 0.0 else 1.0
-    return max(0.0, float(np.max(-side * y[k:])))
-
-
-def _settle_time(out: dict[str, np.ndarray]) -> float:
-    """First time after which |y| < 5 m and |chi_E| < 2 deg hold to the end of the run."""
-    ok = (np.abs(out["y_m"]) < 5.0) & (np.abs(out["chi_e_rad"]) < math.radians(2.0))
-    bad = np.flatnonzero(~ok)
-    if len(bad) == 0:
-        return 0.0
-    assert bad[-1] + 1 < len(ok), "never settled"
-    return float(out["t_s"][bad[-1] + 1])
-
-
 @pytest.mark.parametrize(
     ("y0", "chi0", "t_max"),
     [
@@ -157,11 +141,11 @@ def _settle_time(out: dict[str, np.ndarray]) -> float:
 def test_closed_loop_straight_leg(y0: float, chi0: float, t_max: float) -> None:
     path = PathManager(Waypoints(((0.0, 0.0), (1.0e5, 0.0))))  # north-bound; y = east
     out = simulate(RTALaw(), path, 0.0, y0, chi0, 150.0, KinematicConfig(V, TAU, 0.02))
-    t_settle = _settle_time(out)
+    t_settle = settle_time_s(out["t_s"], out["y_m"], out["chi_e_rad"])
     # cannot beat flying straight at the manifold's largest intercept, alpha * 90 deg
     t_geometric = (abs(y0) - 5.0) / (V * math.sin(0.8 * math.pi / 2))
     assert t_geometric < t_settle < t_max
-    assert _overshoot(out["y_m"]) < 5.0
+    assert overshoot_m(out["y_m"]) < 5.0
     if abs(y0) > 500.0 and abs(chi0) > math.pi / 2:
         # reversed far from the path: the short way round (right turn for y > 0, chi_E ~ +pi;
         # s wrapped to [-pi, pi]) and never further out than a 45 deg turn diameter, 222 m
