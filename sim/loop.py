@@ -5,11 +5,12 @@ steps the physics an integer number of times, and returns the log and its metric
 global state, so it can be called in a worker process (Monte Carlo sweeps).
 
 Timing: the physics runs at ``physics_hz`` (200 Hz). The controller loop runs every
-``physics_hz // control_hz`` physics steps (50 Hz): path manager, guidance (every
-``control_hz // guidance_hz`` loop steps), roll autopilot, altitude and airspeed holds and yaw
-damper, then the servo commands. Sensors sample the truth on their own ticks (AHRS 100 Hz, GPS
-4 Hz, barometer 10 Hz, pitot 50 Hz), including ticks that fall between loop steps. Time is
-always ``step / rate``; nothing accumulates ``t += dt``. Controllers see only measurements.
+``physics_hz // control_hz`` physics steps (50 Hz): path manager and guidance (in the first loop
+step at or after each of their ``physics_hz // guidance_hz``-step ticks), roll autopilot,
+altitude and airspeed holds and yaw damper, then the servo commands. Sensors sample the truth
+on their own ticks (AHRS 100 Hz, GPS 4 Hz, barometer 10 Hz, pitot 50 Hz), including ticks that
+fall between loop steps. Time is always ``step / rate``; nothing accumulates ``t += dt``.
+Controllers see only measurements.
 """
 
 from __future__ import annotations
@@ -112,7 +113,7 @@ def run(
     rates = scenario.rates
     physics_hz, control_hz, guidance_hz = rates.physics_hz, rates.control_hz, rates.guidance_hz
     n_ctrl = physics_hz // control_hz
-    n_guid = control_hz // guidance_hz
+    p_guid = physics_hz // guidance_hz  # guidance period in physics steps
     dt_ctrl = 1.0 / control_hz
     dt_guid = 1.0 / guidance_hz
     duration = scenario.duration_s if duration_s is None else min(duration_s, scenario.duration_s)
@@ -196,7 +197,9 @@ def run(
             wind.update(plant, t, truth.altitude_m, truth.airspeed_mps, dt_ctrl)
 
             # Outer loop: path manager and guidance on the guidance ticks (GPS-limited data).
-            if k % n_guid == 0:
+            # ... in the first loop step at or after each guidance tick (a 4 Hz guidance
+            # synchronous with the GPS runs in the 50 Hz frame after each fix).
+            if k == 0 or step // p_guid != (step - n_ctrl) // p_guid:
                 pout = path.update(gps.north_m, gps.east_m, gps.vn_mps, gps.ve_mps, t)
                 ginp = GuidanceInput(
                     y_m=pout.y_m,

@@ -121,8 +121,9 @@ class Rates(_M):
     guidance_hz: Int = _f(
         50,
         "Hz",
-        "path manager and guidance rate; must divide control_hz (4: synchronous with the GPS, "
-        "section 2.2.1.2)",
+        "path manager and guidance rate; must divide physics_hz and be at most control_hz (4: "
+        "synchronous with the GPS, section 2.2.1.2; runs in the first loop step at or after "
+        "each guidance tick)",
         ge=1,
         le=1000,
     )
@@ -134,10 +135,10 @@ class Rates(_M):
                 f"@control_hz: control_hz = {self.control_hz} must be an integer divisor of "
                 f"physics_hz = {self.physics_hz}"
             )
-        if self.control_hz % self.guidance_hz:
+        if self.physics_hz % self.guidance_hz or self.guidance_hz > self.control_hz:
             raise ValueError(
                 f"@guidance_hz: guidance_hz = {self.guidance_hz} must be an integer divisor of "
-                f"control_hz = {self.control_hz}"
+                f"physics_hz = {self.physics_hz} and at most control_hz = {self.control_hz}"
             )
         return self
 

@@ -37,3 +37,17 @@ def test_perturbation_is_key_by_key_and_leaves_the_original():
     assert (p.wind.speed_mps, p.wind.from_deg) == (6.0, 120.0)
     assert (sc.wind.speed_mps, sc.wind.from_deg) == (4.0, 30.0)
     assert p.guidance == sc.guidance
+
+
+def test_guidance_synchronous_with_the_4hz_gps():
+    """Section 2.2.1.2: guidance may run at the GPS rate (4 Hz, not a divisor of the 50 Hz loop):
+    it then runs in the first loop step after each tick. sigma_p reads no roll angle, so its
+    commands equal those of 50 Hz guidance, which also only sees new data at each GPS fix."""
+    sc = load_scenario(LOITER)
+    slow = run(perturb(sc, {"rates.guidance_hz": 4}), duration_s=8.0).log
+    fast = run(sc, duration_s=8.0).log
+    t = slow["t_s"].to_numpy()
+    changes = t[1:][np.diff(slow["guid_v_mps"].to_numpy()) != 0]
+    assert np.allclose(np.diff(changes), 0.25, atol=0.02 + 1e-9)
+    assert len(changes) == 31  # 8 s at 4 Hz, the first call at t = 0
+    pd.testing.assert_series_equal(slow["phi_ref_rad"], fast["phi_ref_rad"], check_exact=True)

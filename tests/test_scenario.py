@@ -167,7 +167,7 @@ def test_missing_required_key(tmp_path):
     "override, expected",
     [
         ("rates.control_hz=60", "rates.control_hz: control_hz = 60 must be an integer divisor"),
-        ("rates.guidance_hz=20", "rates.guidance_hz: guidance_hz = 20 must be an integer divisor"),
+        ("rates.guidance_hz=3", "rates.guidance_hz: guidance_hz = 3 must be an integer divisor"),
         ("sensors.gps.rate_hz=3", "sensors.gps.rate_hz: rate_hz = 3 must be an integer divisor"),
         ("guidance.law=sigma_q", "guidance.law: unknown guidance law 'sigma_q'"),
         ("guidance.params.k_q=1", "guidance.params.k_q: unknown parameter of guidance law"),
