@@ -1265,7 +1265,8 @@ def schema_markdown() -> str:
         "parsed as YAML; list items by index, e.g. `wind.gusts.0.amplitude_mps=3`).",
         "",
         "Rules beyond single keys: `rates.control_hz` divides `rates.physics_hz`, "
-        "`rates.guidance_hz` divides `rates.control_hz`, every sensor `rate_hz` divides "
+        "`rates.guidance_hz` divides `rates.physics_hz` and is at most `rates.control_hz`, every "
+        "sensor `rate_hz` divides "
         "`rates.physics_hz`; `mission` (and each `mission.schedule[]` entry) has exactly one of "
         "`waypoints`, `orbit`, `racetrack`; schedule times increase; a gust has either "
         "`from_deg` or `vertical: true`; `guidance.params`, `autopilot.roll.params` and "
@@ -1278,7 +1279,54 @@ def schema_markdown() -> str:
         "|---|---|---|---|---|---|",
     ]
     rows = _doc_rows(Scenario, "", {})
-    return "\n".join(head + rows) + "\n"
+    return "\n".join(head + rows + _params_markdown()) + "\n"
+
+
+def _params_table(title: str, params: Any, note: str = "") -> list[str]:
+    out = ["", f"### {title}", ""]
+    if note:
+        out += [note, ""]
+    out += ["| key | default |", "|---|---|"]
+    for f in dataclasses.fields(params):
+        value = getattr(params, f.name)
+        key = units.boundary_key(f.name)
+        if key != f.name and isinstance(value, float):
+            value = _clean(units.rad_to_deg(value))
+        text = "true" if value is True else "false" if value is False else f"{value!r}"
+        out.append(f"| `{key}` | `{text}` |")
+    return out
+
+
+def _params_markdown() -> list[str]:
+    """Tables of every law's and hold's parameters with the thesis's defaults (boundary units)."""
+    from autopilot import registry as roll_registry
+    from guidance import registry
+
+    out = [
+        "",
+        "## Law and autopilot parameters",
+        "",
+        "Keys accepted under `guidance.params` (per `guidance.law`), `autopilot.roll.params` (per "
+        "`autopilot.roll.law`) and `autopilot.altitude|airspeed|yaw_damper`, with their defaults "
+        "(the thesis's tables, converted to the boundary units: `_deg` keys in degrees). Units "
+        "and sources of each gain: docs/equations.md.",
+    ]
+    for name in registry.names():
+        out += _params_table(f"guidance.law: {name}", registry.params_class(name)())
+    for name in roll_registry.roll_names():
+        out += _params_table(f"autopilot.roll.law: {name}", roll_registry.roll_class(name).Params())
+    for key in _LONGITUDINAL:
+        cls = _longitudinal_params_class(key)
+        tuned = YAK54_HOLD_GAINS.get(key, {})
+        note = ""
+        if tuned:
+            note = (
+                "Defaults of the airframe-neutral hold; the YAK-54 runs use "
+                + ", ".join(f"`{k}` = {v}" for k, v in tuned.items())
+                + " (tuned on the plant). Trim fields come from the plant's trim."
+            )
+        out += _params_table(f"autopilot.{key}", cls(), note)
+    return out
 
 
 DOC_PATH = Path(__file__).resolve().parent.parent / "docs" / "scenarios.md"
