@@ -89,12 +89,20 @@ def window(df: pd.DataFrame, t0_s: float, t1_s: float | None = None) -> pd.DataF
 
 
 def compute(
-    df: pd.DataFrame, threshold_m: float = 10.0, settle_s: float = 10.0, truth: bool = False
+    df: pd.DataFrame,
+    threshold_m: float = 10.0,
+    settle_s: float = 10.0,
+    truth: bool = False,
+    completed: bool = True,
 ) -> Metrics:
-    """Metrics of a run log; see :class:`Metrics`."""
+    """Metrics of a run log; see :class:`Metrics`.
+
+    ``completed=False`` (a run that diverged or crashed): the record ends early, so "stays
+    within 10 m to the end" and the steady figures do not exist and are NaN.
+    """
     t = df["t_s"].to_numpy()
     y = df["true_y_m" if truth else "y_m"].to_numpy()
-    t10 = time_to_stay_within(t, y, threshold_m)
+    t10 = time_to_stay_within(t, y, threshold_m) if completed else math.nan
     if math.isnan(t10):
         rms = ymax = math.nan
     else:

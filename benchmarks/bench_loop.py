@@ -23,7 +23,7 @@ from sim.scenario import load_scenario
 def bare(scenario, duration_s: float) -> float:
     plant = Plant(physics_hz=scenario.rates.physics_hz)
     trim = plant.reset(InitialConditions(**scenario.plant_ic()))
-    plant.set_controls(0.0, trim.elevator_rad, trim.rudder_rad, trim.throttle)
+    plant.set_controls(trim.aileron_rad, trim.elevator_rad, trim.rudder_rad, trim.throttle)
     n = int(round(duration_s * scenario.rates.physics_hz))
     t0 = time.perf_counter()
     plant.run_steps(n)

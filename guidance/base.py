@@ -140,3 +140,29 @@ def wrap_sliding(angle_rad: float) -> float:
     exactly +-pi keep their sign); inside |s| < pi (all normal operation) nothing changes.
     """
     return math.remainder(angle_rad, 2.0 * math.pi)
+
+
+def check_params(
+    law: str, params: Any, positive: tuple[str, ...] = (), nonnegative: tuple[str, ...] = ()
+) -> None:
+    """Validate a law's Params: every float finite, the named fields > 0 or >= 0,
+    0 < phi_max_rad < pi/2 and 0 < v_min_mps <= v_max_mps where present. Raises ``ValueError``
+    naming the law and the field (the scenario loader reports it under the key)."""
+    values = vars(params)
+    for name, value in values.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f"guidance law {law!r}: parameter {name}={value!r} is not finite")
+    for name in positive:
+        if not values[name] > 0.0:
+            raise ValueError(f"guidance law {law!r}: {name} must be > 0, got {values[name]!r}")
+    for name in nonnegative:
+        if not values[name] >= 0.0:
+            raise ValueError(f"guidance law {law!r}: {name} must be >= 0, got {values[name]!r}")
+    phi_max = values.get("phi_max_rad")
+    if phi_max is not None and not 0.0 < phi_max < math.pi / 2.0:
+        raise ValueError(f"guidance law {law!r}: phi_max_rad must be in (0, pi/2), got {phi_max!r}")
+    v_min, v_max = values.get("v_min_mps"), values.get("v_max_mps")
+    if v_min is not None and v_max is not None and not 0.0 < v_min <= v_max:
+        raise ValueError(
+            f"guidance law {law!r}: need 0 < v_min_mps <= v_max_mps, got {v_min!r}, {v_max!r}"
+        )

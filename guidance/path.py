@@ -395,9 +395,13 @@ def _arc_geometry(seg: _Arc, north: float, east: float) -> tuple[float, float, f
     swept = math.fmod(seg.lam * (theta - seg.theta_start), _TWO_PI)
     if swept < 0.0:
         swept += _TWO_PI
-    # half-plane through P2 with normal q_out == swept angle in [span, span + pi); for spans of
-    # 180 deg or more the window is narrowed so the start of the arc is never on the exit side
-    window = math.pi if seg.span < math.pi - 1e-6 else 0.5 * (_TWO_PI - seg.span)
+    # Exit test on the swept angle: passed when swept is in [span, span + window). The angles
+    # outside the arc, [span, 2 pi), are split in half between "past P2" and "not yet at P1",
+    # so an aircraft handed to the arc early (turn anticipation, swept just under 2 pi) is never
+    # taken as past P2. For turns under 180 deg the window still contains the whole half-plane
+    # test through P2 near the arc (the window is at least pi/2 wide); for 180 deg and more
+    # (racetrack ends) it keeps the start of the arc off the exit side.
+    window = min(math.pi, 0.5 * (_TWO_PI - seg.span))
     passed = seg.span <= swept < seg.span + window
     # distance to the switch: arc length still to fly (0 once past P2)
     if passed:

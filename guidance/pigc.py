@@ -33,7 +33,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign
+from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, check_params, sat, smooth_sign
 from guidance.rta import rta_sigma, rta_sigma_dot
 
 
@@ -96,6 +96,14 @@ class PIGCLaw:
         v_min_mps: float = 28.0
         v_max_mps: float = 38.0
         equivalent_control: bool = True
+
+        def __post_init__(self) -> None:
+            check_params(
+                "pigc",
+                self,
+                positive=("alpha", "beta", "tau_s", "eps1", "eps2"),
+                nonnegative=("r1_rad", "r2_rad", "k_circ"),
+            )
 
     def __init__(self, params: PIGCLaw.Params | None = None) -> None:
         self.params = params if params is not None else PIGCLaw.Params()

@@ -25,7 +25,15 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
+from guidance.base import (
+    G_MPS2,
+    GuidanceInput,
+    GuidanceOutput,
+    check_params,
+    sat,
+    smooth_sign,
+    wrap_sliding,
+)
 
 
 def rta_sigma(alpha: float, beta: float, y_m: float, chi_e_rad: float) -> float:
@@ -81,6 +89,14 @@ class RTALaw:
         v_min_mps: float = 28.0
         v_max_mps: float = 38.0
         feedforward: bool = True
+
+        def __post_init__(self) -> None:
+            check_params(
+                "rta",
+                self,
+                positive=("alpha", "beta", "tau_s", "eps1", "eps2"),
+                nonnegative=("r1_rad", "r2_rad"),
+            )
 
     def __init__(self, params: RTALaw.Params | None = None) -> None:
         self.params = params if params is not None else RTALaw.Params()

@@ -1,7 +1,8 @@
 """``run-scenario FILE [--out DIR] [--set KEY=VALUE ...] [--no-plots] [--quiet]``.
 
 Exit codes: 0 the run completed; 2 bad input (nothing is written); 1 the run diverged or crashed
-(the reason is in ``summary.json`` and the log it had is kept).
+(the reason is in ``summary.json``; the log of every step flown is kept, except for a crash
+before the first step).
 
 The run folder receives ``run.csv``, ``scenario.yaml`` (the resolved scenario), the PNG figures
 and, last, ``summary.json``; a folder without ``summary.json`` is not a finished run.
@@ -66,6 +67,15 @@ def format_summary(name: str, status: str, reason: str, m: dict[str, Any]) -> st
     )
 
 
+def _clear_run_folder(out: Path) -> None:
+    """Remove a previous run's files so nothing stale looks current."""
+    if out.is_dir():
+        for name in ("summary.json", "summary.json.part", "run.csv", "scenario.yaml"):
+            (out / name).unlink(missing_ok=True)
+        for png in out.glob("*.png"):
+            png.unlink()
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="run-scenario", description=__doc__.split("\n\n")[0])
     p.add_argument("file", type=Path, help="scenario YAML file")
@@ -103,12 +113,20 @@ def main(argv: list[str] | None = None) -> int:
     except ScenarioError as exc:
         print(f"run-scenario: error: {exc}", file=sys.stderr)
         return 2
-    if args.duration is not None and not (0.0 < args.duration):
-        print(f"run-scenario: error: --duration {args.duration}: must be > 0 (s)", file=sys.stderr)
+    step_s = 1.0 / scenario.rates.control_hz
+    if args.duration is not None and not args.duration >= step_s:
+        print(
+            f"run-scenario: error: --duration {args.duration}: must be at least one loop step "
+            f"({step_s:g} s)",
+            file=sys.stderr,
+        )
         return 2
 
     out = args.out if args.out is not None else Path(scenario.output.dir) / scenario.name
-    from sim.loop import run  # imported after validation: bad input costs no JSBSim start-up
+    if out.exists() and not out.is_dir():
+        print(f"run-scenario: error: --out {out}: exists and is not a folder", file=sys.stderr)
+        return 2
+    from sim.loop import SetupError, run  # after validation: bad input costs no JSBSim start
     from sim.plant import PlantError
 
     bar = None
@@ -129,14 +147,20 @@ def main(argv: list[str] | None = None) -> int:
     wall0 = time.perf_counter()
     try:
         result = run(scenario, duration_s=args.duration, progress=progress)
+    except SetupError as exc:
+        if bar is not None:
+            bar.close()
+        print(f"run-scenario: error: {exc}", file=sys.stderr)
+        return 2
     except PlantError as exc:
         if bar is not None:
             bar.close()
         print(f"run-scenario: error: {args.file}: {exc}", file=sys.stderr)
         return 2
-    except Exception as exc:  # a crash: keep what we know, say why, exit 1
+    except Exception as exc:  # a crash before the first step: say why, exit 1
         if bar is not None:
             bar.close()
+        _clear_run_folder(out)
         out.mkdir(parents=True, exist_ok=True)
         summary = {
             "scenario": scenario.name,
@@ -158,12 +182,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from sim.log import write_csv
 
-    if out.exists():
-        # A previous run in this folder: remove its files so nothing stale looks current.
-        for name in ("summary.json", "run.csv", "scenario.yaml"):
-            (out / name).unlink(missing_ok=True)
-        for png in out.glob("*.png"):
-            png.unlink()
+    _clear_run_folder(out)
     out.mkdir(parents=True, exist_ok=True)
     write_csv(result.log, out / "run.csv")
     (out / "scenario.yaml").write_text(scenario.to_yaml())

@@ -58,9 +58,13 @@ COLUMNS: tuple[Column, ...] = tuple(
         ("true_beta_rad", "sideslip angle, rad"),
         ("true_y_m", "cross-track error of the true position on the segment guidance is on, m"),
         ("true_chi_e_rad", "intercept course from true course on the active segment, rad"),
-        ("wind_n_mps", "total wind north (steady + gust + turbulence; air moves TO), m/s"),
-        ("wind_e_mps", "total wind east, m/s"),
-        ("wind_d_mps", "total wind down, m/s"),
+        (
+            "wind_n_mps",
+            "wind acting over the step after this row, north (steady + shear + gust + "
+            "turbulence; the vector the air moves TO), m/s",
+        ),
+        ("wind_e_mps", "the same wind, east, m/s"),
+        ("wind_d_mps", "the same wind, down, m/s"),
     )
     + _c(
         "ahrs",
@@ -180,7 +184,10 @@ def read_csv(path: Path) -> pd.DataFrame:
     missing = [n for n in NAMES if n not in df.columns and not n.startswith("true_")]
     if missing:
         raise ValueError(f"{path}: log is missing columns {', '.join(missing[:8])}")
-    return df
+    for name in NAMES:  # a flight log may leave the truth out entirely
+        if name not in df.columns:
+            df[name] = np.nan
+    return df[list(NAMES) + [c for c in df.columns if c not in INDEX]]
 
 
 def markdown_doc() -> str:

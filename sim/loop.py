@@ -58,7 +58,8 @@ class RunResult:
     log: pd.DataFrame
     metrics: Metrics
     status: str
-    """``completed`` or ``diverged``."""
+    """``completed``, ``diverged`` (left the envelope) or ``crashed`` (an exception in the
+    chain); the log holds every step flown until then."""
     reason: str
     """Why the run ended (``duration reached`` or the divergence reason)."""
     seed: int
@@ -67,6 +68,11 @@ class RunResult:
 
 class Divergence(RuntimeError):
     """A run that left the flyable envelope; the message is the stated reason."""
+
+
+class SetupError(ValueError):
+    """The scenario validated but a piece of the chain refused it while being built (bad input:
+    the CLI exits 2 and writes nothing)."""
 
 
 def _check_truth(
@@ -119,25 +125,28 @@ def run(
     duration = scenario.duration_s if duration_s is None else min(duration_s, scenario.duration_s)
     n_steps = int(round(duration * control_hz))
 
-    # One generator per run, handed to every noise source in a fixed order.
-    rng = np.random.default_rng(seed)
-    sensors = SensorSuite(scenario.sensor_params(), rng, physics_hz)
-    wind = WindField(scenario.wind_params(), rng)
+    try:
+        # One generator per run, handed to every noise source in a fixed order.
+        rng = np.random.default_rng(seed)
+        sensors = SensorSuite(scenario.sensor_params(), rng, physics_hz)
+        wind = WindField(scenario.wind_params(), rng)
 
-    plant = Plant(physics_hz=physics_hz)
-    trim = plant.reset(InitialConditions(**scenario.plant_ic()))
-    wind.configure(plant)
+        plant = Plant(physics_hz=physics_hz)
+        trim = plant.reset(InitialConditions(**scenario.plant_ic()))
+        wind.configure(plant)
 
-    mission, schedule = scenario.mission()
-    lead = scenario.mission_spec.switch_lead_s
-    path = PathManager(mission, schedule, switch_lead_s=lead)
-    law = make_law(scenario.guidance.law, scenario.guidance_overrides())
-    roll_ap = make_roll_autopilot(scenario.autopilot.roll.law, scenario.roll_overrides())
-    alt_hold = AltitudeHold(scenario.altitude_params(trim))
-    spd_hold = AirspeedHold(scenario.airspeed_params(trim))
-    yaw_damper = YawDamper(scenario.yaw_damper_params(trim))
-    alt_ref = scenario.autopilot.altitude_ref_m
-    v_ref = scenario.autopilot.airspeed_ref_mps
+        mission, schedule = scenario.mission()
+        lead = scenario.mission_spec.switch_lead_s
+        path = PathManager(mission, schedule, switch_lead_s=lead)
+        law = make_law(scenario.guidance.law, scenario.guidance_overrides())
+        roll_ap = make_roll_autopilot(scenario.autopilot.roll.law, scenario.roll_overrides())
+        alt_hold = AltitudeHold(scenario.altitude_params(trim))
+        spd_hold = AirspeedHold(scenario.airspeed_params(trim))
+        yaw_damper = YawDamper(scenario.yaw_damper_params(trim))
+        alt_ref = scenario.autopilot.altitude_ref_m
+        v_ref = scenario.autopilot.airspeed_ref_mps
+    except ValueError as exc:
+        raise SetupError(f"{scenario.source}: {exc}") from None
 
     # Sensor tick periods in physics steps; the loop samples each on its own ticks.
     periods = sensors.tick_periods  # dict name -> steps
@@ -177,6 +186,8 @@ def run(
     ginp = GuidanceInput(y_m=0.0, chi_e_rad=0.0, phi_rad=0.0, v_mps=v_ref, dt_s=dt_guid)
     pout = None
     stall_timer = [0.0]
+    set_wind = (0.0, 0.0, 0.0)
+    k = 0
     status, reason = "completed", "duration reached"
     stall_v, alpha_stall = plant.stall_speed_mps, plant.alpha_stall_rad
     progress_every = control_hz
@@ -194,7 +205,14 @@ def run(
                 sensors.baro.last,
                 sensors.airspeed.last,
             )
-            wind.update(plant, t, truth.altitude_m, truth.airspeed_mps, dt_ctrl)
+            wn, we, wd = wind.update(plant, t, truth.altitude_m, truth.airspeed_mps, dt_ctrl)
+            # Log the wind acting over the coming step: what was just set, plus JSBSim's own
+            # turbulence (the part of JSBSim's total wind we did not set; zero unless the
+            # milspec/tustin models run), one step old.
+            wn += truth.wind_n_mps - set_wind[0]
+            we += truth.wind_e_mps - set_wind[1]
+            wd += truth.wind_d_mps - set_wind[2]
+            set_wind = wind.last_set
 
             # Outer loop: path manager and guidance on the guidance ticks (GPS-limited data).
             # ... in the first loop step at or after each guidance tick (a 4 Hz guidance
@@ -259,9 +277,9 @@ def run(
                     truth.beta_rad,
                     true_y,
                     true_chi_e,
-                    truth.wind_n_mps,
-                    truth.wind_e_mps,
-                    truth.wind_d_mps,
+                    wn,
+                    we,
+                    wd,
                     ahrs.phi_rad,
                     ahrs.theta_rad,
                     ahrs.psi_rad,
@@ -327,9 +345,16 @@ def run(
         status, reason = "diverged", str(exc)
     except (ValueError, ArithmeticError) as exc:
         status, reason = "diverged", f"{type(exc).__name__} at t = {k * dt_ctrl:.2f} s: {exc}"
+    except Exception as exc:  # a defect, not a flight outcome: keep the log, say where
+        status, reason = "crashed", f"{type(exc).__name__} at t = {k * dt_ctrl:.2f} s: {exc}"
 
     df = log.frame()
     assert list(df.columns) == list(NAMES)
     return RunResult(
-        log=df, metrics=compute(df), status=status, reason=reason, seed=seed, trim=trim
+        log=df,
+        metrics=compute(df, completed=status == "completed"),
+        status=status,
+        reason=reason,
+        seed=seed,
+        trim=trim,
     )

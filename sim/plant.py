@@ -439,7 +439,9 @@ class Plant:
             {
                 "t_s": t - self._t0_s,
                 "north_m": (lat - self._home_lat_rad) * self._r_m,
-                "east_m": (lon - self._home_lon_rad) * self._r_n * self._cos_lat0,
+                "east_m": math.remainder(lon - self._home_lon_rad, 2.0 * math.pi)
+                * self._r_n
+                * self._cos_lat0,
                 "down_m": -alt,
                 "altitude_m": alt,
                 "vn_mps": vn,

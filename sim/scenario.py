@@ -178,8 +178,9 @@ class WaypointsSpec(_M):
     fillet_radius_m: Float = _f(
         80.0,
         "m",
-        "radius of the fillet arc flown at each corner (0: sharp corner)",
-        ge=0.0,
+        "radius of the fillet arc flown at each corner (shrunk, with a note, where legs are "
+        "too short for it)",
+        gt=0.0,
         le=5000.0,
     )
     closed: Bool = _f(
@@ -217,7 +218,7 @@ class RacetrackSpec(_M):
     """Two straights joined by half circles (guidance.path.Racetrack)."""
 
     center_ne_m: Point = _f((0.0, 0.0), "m", "centre [north, east] from home")
-    length_m: Float = _f(..., "m", "length of each straight", ge=0.0, le=20000.0)
+    length_m: Float = _f(..., "m", "length of each straight", gt=0.0, le=20000.0)
     radius_m: Float = _f(..., "m", "radius of the end turns", ge=30.0, le=20000.0)
     heading_deg: Float = _f(
         0.0, "deg", "direction of the straights, clockwise from north", ge=-360.0, le=360.0
@@ -628,6 +629,15 @@ class TurbulenceSpec(_M):
             return v
         raise ValueError(f"severity = {v!r}: must be light, moderate, severe or an integer 0..7")
 
+    @model_validator(mode="after")
+    def _dryden_severity(self) -> TurbulenceSpec:
+        if self.model == "dryden" and not isinstance(self.severity, str):
+            raise ValueError(
+                f"@severity: severity = {self.severity!r}: the dryden model takes light, "
+                "moderate or severe (JSBSim indices 0..7 only apply to milspec and tustin)"
+            )
+        return self
+
 
 class GustSpec(_M):
     """A 1-cos gust v(t) = A/2 (1 - cos(2 pi (t - start)/duration)) on [start, start+duration]."""
@@ -739,6 +749,9 @@ class Scenario(_M):
     output: OutputSpec = _f(None, "-", "output", default_factory=OutputSpec)
 
     _source: str = PrivateAttr("<dict>")
+    _raw: dict[str, Any] = PrivateAttr(default_factory=dict)
+    """The mapping as the user gave it (before defaults), so perturb() re-derives defaults
+    such as the references that follow the initial state."""
 
     @model_validator(mode="before")
     @classmethod
@@ -756,10 +769,27 @@ class Scenario(_M):
             ("altitude_ref_m", "altitude_m", 150.0),
             ("airspeed_ref_mps", "airspeed_mps", 33.0),
         ):
-            if ref not in autopilot:
-                autopilot[ref] = initial.get(init, default)
+            value = initial.get(init, default)
+            if (
+                ref not in autopilot
+                and isinstance(value, (int, float))
+                and not isinstance(value, bool)
+            ):
+                autopilot[ref] = value
         data["autopilot"] = autopilot
         return data
+
+    @model_validator(mode="after")
+    def _mission_geometry(self) -> Scenario:
+        """Build the path manager now, so a mission it cannot fly (a leg reversing 180 deg,
+        ...) is bad input, not a crash in flight."""
+        from guidance.path import PathManager
+
+        try:
+            PathManager(*self.mission(), switch_lead_s=self.mission_spec.switch_lead_s)
+        except ValueError as exc:
+            raise ValueError(f"@mission: {exc}") from None
+        return self
 
     @model_validator(mode="after")
     def _sensor_rates(self) -> Scenario:
@@ -774,6 +804,14 @@ class Scenario(_M):
         return self
 
     # ---- identity and serialisation ----
+
+    def __eq__(self, other: object) -> bool:
+        """Equal when the resolved contents are (where it came from does not matter)."""
+        if not isinstance(other, Scenario):
+            return NotImplemented
+        return self.model_dump() == other.model_dump()
+
+    __hash__ = None  # mutable model: not hashable
 
     @property
     def source(self) -> str:
@@ -1130,6 +1168,7 @@ def scenario_from_dict(data: Any, source: str = "<dict>") -> Scenario:
     except ValidationError as exc:
         raise ScenarioError(source, _errors_from(exc)) from None
     scenario._source = source
+    scenario._raw = copy.deepcopy(dict(data))
     return scenario
 
 
@@ -1164,7 +1203,7 @@ def load_scenario(path: str | Path, overrides: Sequence[str] = ()) -> Scenario:
 def perturb(scenario: Scenario, changes: Mapping[str, Any]) -> Scenario:
     """A new validated Scenario with dotted keys replaced (boundary units), e.g.
     ``perturb(s, {"wind.speed_mps": 6.0, "wind.from_deg": 90.0})``."""
-    data = scenario.to_dict()
+    data = copy.deepcopy(scenario._raw) if scenario._raw else scenario.to_dict()
     errors = []
     for key, value in changes.items():
         try:

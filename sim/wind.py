@@ -232,6 +232,8 @@ class WindField:
         self._dir_to = math.atan2(*reversed(from_to_ned(1.0, params.from_rad)))
         self._last_mean: tuple[float, float, float] | None = None
         self._last_gust: tuple[float, float, float] | None = None
+        self.last_set: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        """Steady + shear + gust (+ our Dryden) vector last handed to the plant (TO, NED, m/s)."""
 
     def configure(self, plant: Any) -> None:
         """Set turbulence and the initial steady wind on the plant (call once, after trim)."""
@@ -268,4 +270,5 @@ class WindField:
         if gust != self._last_gust:
             plant.set_gust_ned(*gust)
             self._last_gust = gust
-        return (mean[0] + gust[0], mean[1] + gust[1], mean[2] + gust[2])
+        self.last_set = (mean[0] + gust[0], mean[1] + gust[1], mean[2] + gust[2])
+        return self.last_set

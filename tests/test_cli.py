@@ -164,4 +164,67 @@ def test_set_override_reaches_the_run(tmp_path):
     df = pd.read_csv(out / "run.csv")
     speed = np.hypot(df["wind_n_mps"], df["wind_e_mps"])
     assert speed.iloc[-1] == pytest.approx(6.0, abs=0.05)
+    # the wind columns hold the wind acting over the step that follows the row, from row 0 on
+    assert np.allclose(speed, 6.0, atol=1e-9)
     assert "speed_mps: 6" in (out / "scenario.yaml").read_text()
+
+
+def test_out_is_a_file_and_too_short_duration_are_bad_input(tmp_path):
+    f = tmp_path / "afile"
+    f.write_text("x")
+    assert main([str(LOITER), "--out", str(f), "--quiet"]) == 2
+    assert main([str(LOITER), "--duration", "0.001", "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ("mission.waypoints.fillet_radius_m=0", "fillet_radius_m"),
+        ("mission.waypoints.points_ne_m=[[0,0],[3000,0],[1000,0]]", "mission"),
+        ("wind.turbulence.severity=3", "severity"),
+    ],
+)
+def test_inputs_the_chain_cannot_fly_are_bad_input(tmp_path, override, key):
+    proc = _cli(
+        str(ROOT / "scenarios" / "waypoints_sharp.yaml"),
+        "--set",
+        override,
+        "--out",
+        str(tmp_path / "r"),
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert key in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "r").exists()
+
+
+def test_crash_in_flight_keeps_the_log_and_says_where(tmp_path, monkeypatch):
+    """A defect in a law mid-run (not a flight outcome): exit 1, status crashed, CSV kept."""
+    import sim.loop
+    from guidance.registry import make_law as real_make_law
+
+    class Boom:
+        def __init__(self, law):
+            self.law, self.calls = law, 0
+
+        def command(self, inp):
+            self.calls += 1
+            if self.calls > 100:
+                raise KeyError("boom")
+            return self.law.command(inp)
+
+        def __getattr__(self, name):
+            return getattr(self.law, name)
+
+    monkeypatch.setattr(sim.loop, "make_law", lambda *a: Boom(real_make_law(*a)))
+    out = tmp_path / "crash"
+    (out).mkdir()
+    (out / "ground_track.png").write_bytes(b"stale")
+    code = main([str(LOITER), "--duration", "10", "--no-plots", "--out", str(out), "--quiet"])
+    assert code == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "crashed" and "KeyError" in summary["reason"]
+    assert "t = 2.00 s" in summary["reason"]
+    assert len(pd.read_csv(out / "run.csv")) == 100
+    assert not (out / "ground_track.png").exists()  # nothing stale looks current
+    assert summary["metrics"]["time_to_10m_s"] is None

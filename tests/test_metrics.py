@@ -72,6 +72,19 @@ def test_csv_round_trip_and_flight_log_without_truth(tmp_path):
     m = compute(flight, settle_s=0.0)
     assert m.altitude_excursion_m == pytest.approx(1.0)
     assert m.airspeed_excursion_mps == pytest.approx(1.0)
+    # ... and one that leaves the truth columns out altogether reads the same way
+    path2 = tmp_path / "flight.csv"
+    flight.drop(columns=[c for c in NAMES if c.startswith("true_")]).to_csv(path2, index=False)
+    back2 = read_csv(path2)
+    assert list(back2.columns) == list(NAMES)
+    assert compute(back2, settle_s=0.0) == m
+
+
+def test_metrics_of_a_run_that_ended_early_do_not_claim_a_capture():
+    df = _log()
+    m = compute(df, completed=False)
+    assert math.isnan(m.time_to_10m_s) and math.isnan(m.steady_y_rms_m)
+    assert m.max_abs_phi_ref_deg == pytest.approx(30.0)
 
 
 def test_log_format_doc_is_current():

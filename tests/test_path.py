@@ -324,3 +324,31 @@ def test_reference_points_lie_on_the_path():
     length = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(pts, pts[1:], strict=False))
     assert length == pytest.approx(4 * 700.0 + 2 * math.pi * 150.0, rel=1e-4)
     assert pts[0] == pytest.approx(pts[-1], abs=1e-9)  # one closed lap
+
+
+@pytest.mark.parametrize("turn_deg", [90.0, 150.0, 170.0])
+@pytest.mark.parametrize("lead_s", [0.0, 0.75, 1.5, 3.0])
+def test_turn_anticipation_never_skips_the_fillet_arc(turn_deg, lead_s):
+    """With switch_lead_s > 0 the aircraft is handed to the arc before P1 (swept angle just
+    under 2 pi); that must not count as past P2. Fly the geometry point by point along the
+    reference path and check the arc is followed for most of its length."""
+    import math as m
+
+    r = 80.0
+    b = m.radians(turn_deg)
+    mission = Waypoints(
+        ((0.0, 0.0), (1000.0, 0.0), (1000.0 + 1000.0 * m.cos(b), 1000.0 * m.sin(b))),
+        fillet_radius_m=r,
+    )
+    pm = PathManager(mission, switch_lead_s=lead_s)
+    pts = pm.reference_points(step_m=1.0)
+    segs = []
+    for (n0, e0), (n1, e1) in zip(pts[:-1], pts[1:], strict=True):
+        v = 33.0 / max(m.hypot(n1 - n0, e1 - e0), 1e-9)
+        out = pm.update(n0, e0, (n1 - n0) * v, (e1 - e0) * v, 0.0)
+        segs.append(out.segment)
+    arc_len = r * b  # the fillet's length (m); points are 1 m apart
+    n_arc = segs.count("arc")
+    # early entry (lead x V) and early exit shorten the flown arc by at most 2 x lead x V
+    assert n_arc >= arc_len - 2 * lead_s * 33.0 - 3
+    assert n_arc <= arc_len + lead_s * 33.0 + 3

@@ -422,3 +422,13 @@ def test_trim_non_convergence_says_which_balance_is_missing(monkeypatch):
     monkeypatch.setattr(sp, "TRIM_MAX_ITERATIONS", 1)
     with pytest.raises(TrimFailure, match=r"did not converge in 1 Newton iterations: .* left"):
         Plant().reset(InitialConditions())
+
+
+@pytest.mark.parametrize("home_lon_deg", [180.0, -180.0, 179.999])
+def test_position_across_the_antimeridian(plant, home_lon_deg):
+    """JSBSim longitudes are in (-pi, pi]: the east offset from a home near 180 deg must wrap."""
+    plant.reset(InitialConditions(home_lon_deg=home_lon_deg, east_m=250.0, course_rad=math.pi / 2))
+    s = plant.state()
+    assert s.east_m == pytest.approx(250.0, abs=0.01)
+    plant.run_steps(400)  # 2 s eastward at 33 m/s
+    assert plant.state().east_m == pytest.approx(250.0 + 66.0, abs=2.0)

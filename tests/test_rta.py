@@ -161,3 +161,23 @@ def test_closed_loop_orbit_400m(clockwise: bool) -> None:
     out = simulate(RTALaw(), path, 0.0, east0, 0.0, 120.0, KinematicConfig(V, TAU, 0.02))
     steady = np.abs(out["y_m"][out["t_s"] > 40.0])
     assert steady.max() < 2.0
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        {"eps1": 0.0},
+        {"eps2": -1.0},
+        {"tau_s": 0.0},
+        {"phi_max_rad": -0.5},
+        {"r1_rad": -0.1},
+        {"beta": math.nan},
+        {"v_min_mps": 40.0},
+    ],
+)
+def test_params_reject_values_that_would_break_the_law(bad):
+    from guidance.registry import make_law
+
+    for law in ("rta", "pigc"):
+        with pytest.raises(ValueError, match=law):
+            make_law(law, bad)
