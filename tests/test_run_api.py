@@ -58,7 +58,9 @@ def test_perturbing_the_initial_state_moves_the_defaulted_references():
     a perturbation of the initial state must behave like --set, not keep the old references."""
     sc = load_scenario(ROOT / "scenarios" / "straight_offset.yaml")
     p = perturb(sc, {"initial.altitude_m": 300.0, "initial.airspeed_mps": 38.0})
-    q = load_scenario(ROOT / "scenarios" / "straight_offset.yaml",
-                      ["initial.altitude_m=300", "initial.airspeed_mps=38"])
+    q = load_scenario(
+        ROOT / "scenarios" / "straight_offset.yaml",
+        ["initial.altitude_m=300", "initial.airspeed_mps=38"],
+    )
     assert (p.autopilot.altitude_ref_m, p.autopilot.airspeed_ref_mps) == (300.0, 38.0)
     assert p == q
