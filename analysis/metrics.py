@@ -80,14 +80,6 @@ def overshoot_m(y: np.ndarray) -> float:
     return max(0.0, float(np.max(-side * y[k:])))
 
 
-def window(df: pd.DataFrame, t0_s: float, t1_s: float | None = None) -> pd.DataFrame:
-    """Rows with t0 <= t < t1."""
-    mask = df["t_s"] >= t0_s
-    if t1_s is not None:
-        mask &= df["t_s"] < t1_s
-    return df[mask]
-
-
 def compute(
     df: pd.DataFrame,
     threshold_m: float = 10.0,

@@ -6,11 +6,10 @@ builds it with the thesis's parameters, optionally overridden key by key.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
-from autopilot.base import RollAutopilot
+from autopilot.base import RollAutopilot, replace_params
 from autopilot.roll import LeadLagAutopilot, SMC1Autopilot, STAAutopilot
 
 _BUILTIN: dict[str, type] = {
@@ -43,14 +42,5 @@ def make_roll_autopilot(name: str, overrides: Mapping[str, Any] | None = None) -
     Unknown names or parameter names raise ``KeyError`` listing the valid ones.
     """
     cls = roll_class(name)
-    params = cls.Params()
-    if overrides:
-        valid = {f.name for f in dataclasses.fields(params)}
-        unknown = sorted(set(overrides) - valid)
-        if unknown:
-            raise KeyError(
-                f"roll autopilot {name!r} has no parameter(s) {', '.join(unknown)}; "
-                f"valid: {', '.join(sorted(valid))}"
-            )
-        params = dataclasses.replace(params, **dict(overrides))
+    params = replace_params(cls.Params(), overrides, f"roll autopilot {name!r}")
     return cls(params)

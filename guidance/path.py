@@ -48,6 +48,8 @@ from dataclasses import dataclass
 from guidance.base import GuidanceInput, wrap_pi
 
 _TWO_PI = 2.0 * math.pi
+V_FLOOR_MPS = 1.0
+"""Lowest ground speed (m/s) a law is given (see PathOutput.guidance_input)."""
 _EPS_ANGLE = 1e-9
 
 
@@ -116,12 +118,15 @@ class PathOutput:
     mission_index: int
 
     def guidance_input(self, phi_rad: float, dt_s: float) -> GuidanceInput:
-        """The :class:`GuidanceInput` a law needs, given the measured roll and ``dt_s``."""
+        """The :class:`GuidanceInput` a law needs, given the measured roll and ``dt_s``.
+
+        The ground speed handed on is floored at ``V_FLOOR_MPS``: every law divides by V, and a
+        stationary GPS fix (or a headwind equal to the airspeed) must not stop guidance."""
         return GuidanceInput(
             y_m=self.y_m,
             chi_e_rad=self.chi_e_rad,
             phi_rad=phi_rad,
-            v_mps=self.v_mps,
+            v_mps=max(self.v_mps, V_FLOOR_MPS),
             chi_r_dot_radps=self.chi_r_dot_radps,
             curvature_1pm=self.curvature_1pm,
             dt_s=dt_s,

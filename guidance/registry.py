@@ -6,11 +6,11 @@ parameters, optionally overridden key by key. User laws join with :func:`registe
 
 from __future__ import annotations
 
-import dataclasses
 import importlib
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from autopilot.base import replace_params
 from guidance.base import GuidanceLaw
 
 # name -> (module, class). Imported lazily so a broken optional law cannot break the others.
@@ -60,14 +60,5 @@ def make_law(name: str, overrides: Mapping[str, Any] | None = None) -> GuidanceL
     if name in _USER:
         return _USER[name](overrides)
     cls = law_class(name)
-    params = cls.Params()
-    if overrides:
-        valid = {f.name for f in dataclasses.fields(params)}
-        unknown = sorted(set(overrides) - valid)
-        if unknown:
-            raise KeyError(
-                f"guidance law {name!r} has no parameter(s) {', '.join(unknown)}; "
-                f"valid: {', '.join(sorted(valid))}"
-            )
-        params = dataclasses.replace(params, **dict(overrides))
+    params = replace_params(cls.Params(), overrides, f"guidance law {name!r}")
     return cls(params)

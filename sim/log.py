@@ -10,7 +10,6 @@ columns and leaves the ``true_*`` ones empty.
 from __future__ import annotations
 
 import argparse
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -222,10 +221,6 @@ def markdown_doc() -> str:
             lines += ["", f"## {group}", "", "| column | description |", "|---|---|"]
         lines.append(f"| `{col.name}` | {col.description} |")
     return "\n".join(lines) + "\n"
-
-
-def is_finite_row(values: list[float]) -> bool:
-    return all(math.isfinite(v) for v in values)
 
 
 def main(argv: list[str] | None = None) -> int:

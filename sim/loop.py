@@ -34,7 +34,6 @@ from autopilot.longitudinal import (
     YawInput,
 )
 from autopilot.registry import make_roll_autopilot
-from guidance.base import GuidanceInput, GuidanceOutput
 from guidance.path import PathManager
 from guidance.registry import make_law
 from sim.log import NAMES, RunLog
@@ -182,9 +181,6 @@ def run(
     n_pattern = len(sub_ticks)
 
     log = RunLog()
-    gout = GuidanceOutput(phi_ref_rad=0.0)
-    ginp = GuidanceInput(y_m=0.0, chi_e_rad=0.0, phi_rad=0.0, v_mps=v_ref, dt_s=dt_guid)
-    pout = None
     stall_timer = [0.0]
     set_wind = (0.0, 0.0, 0.0)
     k = 0
@@ -219,15 +215,7 @@ def run(
             # synchronous with the GPS runs in the 50 Hz frame after each fix).
             if k == 0 or step // p_guid != (step - n_ctrl) // p_guid:
                 pout = path.update(gps.north_m, gps.east_m, gps.vn_mps, gps.ve_mps, t)
-                ginp = GuidanceInput(
-                    y_m=pout.y_m,
-                    chi_e_rad=pout.chi_e_rad,
-                    phi_rad=ahrs.phi_rad,
-                    v_mps=max(pout.v_mps, 1.0),
-                    chi_r_dot_radps=pout.chi_r_dot_radps,
-                    curvature_1pm=pout.curvature_1pm,
-                    dt_s=dt_guid,
-                )
+                ginp = pout.guidance_input(ahrs.phi_rad, dt_guid)
                 gout = law.command(ginp)
             true_y, true_chi_e = path.geometry(
                 truth.north_m, truth.east_m, truth.vn_mps, truth.ve_mps

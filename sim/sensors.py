@@ -35,6 +35,8 @@ from typing import Any
 
 import numpy as np
 
+from guidance.base import wrap_pi
+
 DEG = math.pi / 180.0
 NOISE_BLOCK = 256
 """Samples of noise drawn per call to the generator (speed: one numpy call per 256 samples)."""
@@ -44,16 +46,6 @@ def _meta(unit: str, doc: str, lo: float | None = 0.0, hi: float | None = None) 
     """Field metadata used by the scenario schema (sim/scenario.py) and its generated docs:
     SI unit, SI range [lo, hi], description."""
     return {"unit": unit, "doc": doc, "ge": lo, "le": hi}
-
-
-def wrap_pi(angle_rad: float) -> float:
-    """Wrap an angle to (-pi, pi]; angles already in range are returned unchanged (exactly)."""
-    if -math.pi < angle_rad <= math.pi:
-        return angle_rad
-    a = math.fmod(angle_rad + math.pi, 2.0 * math.pi)
-    if a <= 0.0:
-        a += 2.0 * math.pi
-    return a - math.pi
 
 
 def period_steps(physics_hz: int, rate_hz: int, who: str) -> int:

@@ -11,30 +11,12 @@ from __future__ import annotations
 import math
 
 import pytest
+from stand_in_laws import ConstantBank
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, wrap_pi
+from guidance.base import G_MPS2, GuidanceInput, wrap_pi
 from guidance.path import PathManager, Waypoints
 from guidance.registry import law_class, make_law, names
 from sim.kinematic import KinematicConfig, simulate
-
-
-class _ConstantBank:
-    """A stand-in law commanding a constant roll reference (rad)."""
-
-    name = "constant_bank"
-    params = None
-
-    def __init__(self, phi_ref_rad: float) -> None:
-        self.phi_ref_rad = phi_ref_rad
-
-    def reset(self) -> None:
-        pass
-
-    def command(self, inp: GuidanceInput) -> GuidanceOutput:
-        return GuidanceOutput(phi_ref_rad=self.phi_ref_rad)
-
-    def manifold_chi_e(self, y_m: float) -> float:
-        return math.nan
 
 
 def _north_line() -> PathManager:
@@ -52,7 +34,7 @@ def test_right_of_a_northbound_line_is_positive_y():
 
 def test_flying_with_positive_chi_e_increases_y():
     # chi0 = +10 deg on a northbound line, wings level: y(10 s) = 33 sin(10 deg) 10 = 57.304 m
-    r = simulate(_ConstantBank(0.0), _north_line(), 0.0, 0.0, math.radians(10.0), 10.0)
+    r = simulate(ConstantBank(0.0), _north_line(), 0.0, 0.0, math.radians(10.0), 10.0)
     assert r["chi_e_rad"][0] == pytest.approx(math.radians(10.0))
     assert r["y_m"][-1] == pytest.approx(57.304, abs=1e-3)
     assert all(r["y_m"][1:] > r["y_m"][:-1])
@@ -61,13 +43,13 @@ def test_flying_with_positive_chi_e_increases_y():
 def test_positive_phi_turns_right():
     # phi = +20 deg (2.50): chi_dot = g/V tan(20 deg) = 9.81/33 * 0.363970 = 0.1081984 rad/s, so
     # chi(5 s) = 0.540992 rad and the course increases (turning right, north towards east)
-    r = simulate(_ConstantBank(math.radians(20.0)), _north_line(), 0.0, 0.0, 0.0, 5.0)
+    r = simulate(ConstantBank(math.radians(20.0)), _north_line(), 0.0, 0.0, 0.0, 5.0)
     assert r["chi_rad"][-1] == pytest.approx(0.540992, abs=1e-6)
     assert r["chi_rad"][-1] == pytest.approx(5.0 * G_MPS2 / 33.0 * math.tan(math.radians(20)))
     assert r["east_m"][-1] > 0.0
     # with the first-order roll lag (4.3), tau = 0.4 s: phi(2 s) = 20 deg (1 - e^-5) = 19.865 deg
     r = simulate(
-        _ConstantBank(math.radians(20.0)),
+        ConstantBank(math.radians(20.0)),
         _north_line(),
         0.0,
         0.0,

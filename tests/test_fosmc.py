@@ -276,26 +276,6 @@ def test_odd_symmetry_on_straight_legs(law_cls, y, chi_e, phi, v):
 
 
 @pytest.mark.parametrize("law_cls", LAWS)
-@pytest.mark.parametrize(
-    "field", ["y_m", "chi_e_rad", "phi_rad", "v_mps", "chi_r_dot_radps", "curvature_1pm", "dt_s"]
-)
-@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
-def test_non_finite_input_raises(law_cls, field, bad):
-    values = dict(
-        y_m=10.0,
-        chi_e_rad=0.1,
-        phi_rad=0.0,
-        v_mps=33.0,
-        chi_r_dot_radps=0.0,
-        curvature_1pm=0.0,
-        dt_s=0.02,
-    )
-    values[field] = bad
-    with pytest.raises(ValueError, match=field):
-        law_cls().command(GuidanceInput(**values))
-
-
-@pytest.mark.parametrize("law_cls", LAWS)
 @settings(max_examples=100, deadline=None)
 @given(y=st.floats(-1e5, 1e5))
 def test_manifold_chi_e_is_sigma_zero(law_cls, y):

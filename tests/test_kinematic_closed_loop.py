@@ -15,9 +15,9 @@ import math
 
 import numpy as np
 import pytest
+from stand_in_laws import ConstantBank
 
 from analysis.metrics import overshoot_m, settle_time_s
-from guidance.base import GuidanceInput, GuidanceOutput
 from guidance.path import MissionChange, Orbit, PathManager, Waypoints
 from guidance.registry import law_class, make_law, names
 from sim.kinematic import KinematicConfig, simulate
@@ -144,24 +144,9 @@ def test_times_consistent_with_thesis_flights(name, y0, y_tol, t_thesis):
 # (chi_E = 180 - 0.6 deg). The short way round is a right turn (phi > 0); the thesis's flight
 # with sigma_p took ~50 s to get under 5 m, which the kinematic loop reproduces (50.8 s) only when
 # the law turns the short way. Laws that turn the long (270 deg) way are listed here with the
-# symptom reported to their owners; strict, so the mark must go when a law is fixed.
-LONG_WAY: set[str] = set()
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(
-            n,
-            marks=pytest.mark.xfail(
-                n in LONG_WAY,
-                strict=True,
-                reason="law turns the long way at chi_E ~ +pi (sigma not wrapped); see report",
-            ),
-        )
-        for n in names()
-    ],
-)
+@pytest.mark.parametrize("name", names())
 def test_reversed_far_from_path_turns_the_short_way(name):
     law, cfg = _law_and_cfg(name)
     chi0 = math.pi - 0.01
@@ -176,23 +161,6 @@ def test_reversed_far_from_path_turns_the_short_way(name):
 # ---------------------------------------------------------------- the kinematic model itself
 
 
-class _ConstantBank:
-    name = "constant_bank"
-    params = None
-
-    def __init__(self, phi_ref_rad: float) -> None:
-        self.phi_ref_rad = phi_ref_rad
-
-    def reset(self) -> None:
-        pass
-
-    def command(self, inp: GuidanceInput) -> GuidanceOutput:
-        return GuidanceOutput(phi_ref_rad=self.phi_ref_rad)
-
-    def manifold_chi_e(self, y_m: float) -> float:
-        return math.nan
-
-
 def test_constant_bank_flies_a_closed_circle():
     # (2.45): R = V^2 / (g tan 20 deg) = 1089 / (9.81 * 0.3639702) = 304.99 m; after one period
     # 2 pi R / V = 58.07 s the aircraft is back at the start (RK4, dt = 0.01 s)
@@ -201,7 +169,7 @@ def test_constant_bank_flies_a_closed_circle():
     period = 2.0 * math.pi * radius / 33.0
     dt = period / 5000.0
     r = simulate(
-        _ConstantBank(math.radians(20.0)), _line(), 0.0, 0.0, 0.0, period, KinematicConfig(dt_s=dt)
+        ConstantBank(math.radians(20.0)), _line(), 0.0, 0.0, 0.0, period, KinematicConfig(dt_s=dt)
     )
     assert r["north_m"][-1] == pytest.approx(0.0, abs=1e-3)
     assert r["east_m"][-1] == pytest.approx(0.0, abs=1e-3)
@@ -212,7 +180,7 @@ def test_wind_triangle():
     # heading north at 33 m/s in a 5 m/s wind towards east: ground speed sqrt(33^2 + 5^2) =
     # 33.3766 m/s, course atan2(5, 33) = 0.150372 rad; drift east 5 m/s
     cfg = KinematicConfig(wind_ne_mps=(0.0, 5.0))
-    r = simulate(_ConstantBank(0.0), _line(), 0.0, 0.0, 0.0, 10.0, cfg)
+    r = simulate(ConstantBank(0.0), _line(), 0.0, 0.0, 0.0, 10.0, cfg)
     assert r["v_mps"][0] == pytest.approx(33.3766, abs=1e-4)
     assert r["chi_rad"][0] == pytest.approx(0.150372, abs=1e-6)
     assert r["east_m"][-1] == pytest.approx(50.0, abs=1e-9)

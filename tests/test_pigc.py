@@ -165,15 +165,6 @@ def test_odd_symmetry_on_straight_legs(y: float, chi: float, phi: float, v: floa
     assert b.sigma == pytest.approx(-a.sigma, abs=1e-12)
 
 
-@pytest.mark.parametrize("field", ["y_m", "chi_e_rad", "phi_rad", "v_mps", "chi_r_dot_radps"])
-@pytest.mark.parametrize("bad", [math.nan, math.inf])
-def test_non_finite_input_raises(field: str, bad: float) -> None:
-    kwargs = dict(y_m=10.0, chi_e_rad=0.1, phi_rad=0.0, v_mps=33.0, chi_r_dot_radps=0.0)
-    kwargs[field] = bad
-    with pytest.raises(ValueError, match=field):
-        PIGCLaw().command(GuidanceInput(**kwargs))
-
-
 # ---------------------------------------------------------------- closed loop, model (5.2)
 
 V = 33.0
