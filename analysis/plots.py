@@ -5,7 +5,6 @@ Plots read logs; models never plot. Degrees appear only here, on the axes.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from pathlib import Path
 
@@ -16,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-DEG = 180.0 / math.pi
+from core.constants import DEG_PER_RAD  # noqa: E402
 
 
 def reference_points(df: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
@@ -80,7 +79,7 @@ def save_figures(
     fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     axes[0].plot(t, df["y_m"], "b-")
     axes[0].set_ylabel("cross range y [m]")
-    axes[1].plot(t, df["chi_e_rad"] * DEG, "b-")
+    axes[1].plot(t, df["chi_e_rad"] * DEG_PER_RAD, "b-")
     axes[1].set_ylabel(r"$\chi_E$ [deg]")
     axes[1].set_xlabel("time [s]")
     for ax in axes:
@@ -88,14 +87,14 @@ def save_figures(
     _save(fig, "y_chi_e.png")
 
     fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
-    axes[0].plot(t, df["phi_ref_rad"] * DEG, "r--", label=r"$\phi_{ref}$")
+    axes[0].plot(t, df["phi_ref_rad"] * DEG_PER_RAD, "r--", label=r"$\phi_{ref}$")
     phi = df["true_phi_rad"] if df["true_phi_rad"].notna().any() else df["ahrs_phi_rad"]
-    axes[0].plot(t, phi * DEG, "b-", lw=0.8, label=r"$\phi$")
+    axes[0].plot(t, phi * DEG_PER_RAD, "b-", lw=0.8, label=r"$\phi$")
     axes[0].set_ylabel("roll [deg]")
     axes[0].legend(loc="best", fontsize=8)
-    axes[1].plot(t, df["delta_a_cmd_rad"] * DEG, "k-", lw=0.8, label=r"$\delta_a$ command")
+    axes[1].plot(t, df["delta_a_cmd_rad"] * DEG_PER_RAD, "k-", lw=0.8, label=r"$\delta_a$ command")
     if df["aileron_rad"].notna().any():
-        axes[1].plot(t, df["aileron_rad"] * DEG, "g-", lw=0.6, label="aileron position")
+        axes[1].plot(t, df["aileron_rad"] * DEG_PER_RAD, "g-", lw=0.6, label="aileron position")
     axes[1].set_ylabel(r"$\delta_a$ [deg]")
     axes[1].set_xlabel("time [s]")
     axes[1].legend(loc="best", fontsize=8)
@@ -105,13 +104,13 @@ def save_figures(
 
     fig, ax = plt.subplots(figsize=(6, 5))
     y = df["y_m"].to_numpy()
-    ax.plot(y, df["chi_e_rad"] * DEG, "b-", lw=1.0, label="UAV trajectory")
+    ax.plot(y, df["chi_e_rad"] * DEG_PER_RAD, "b-", lw=1.0, label="UAV trajectory")
     if manifold is not None and len(y):
         span = max(float(np.nanmax(np.abs(y))), 50.0)
         ys = np.linspace(-span, span, 401)
         chi = np.array([manifold(float(v)) for v in ys])
         if np.isfinite(chi).any():
-            ax.plot(ys, chi * DEG, "r--", label="sliding manifold")
+            ax.plot(ys, chi * DEG_PER_RAD, "r--", label="sliding manifold")
     ax.set_xlabel("cross range y [m]")
     ax.set_ylabel(r"$\chi_E$ [deg]")
     ax.grid(True)

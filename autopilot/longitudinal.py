@@ -26,9 +26,9 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from autopilot.base import check_finite
+from core.constants import G_MPS2, RAD_PER_DEG
 
-DEG = math.pi / 180.0
-G_MPS2 = 9.81
+DEG = RAD_PER_DEG
 
 
 def _check(inp: Any, who: str) -> None:

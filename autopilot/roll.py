@@ -30,8 +30,9 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from autopilot.base import RollInput, RollOutput, check_finite
+from core.constants import RAD_PER_DEG
 
-DEG = math.pi / 180.0
+DEG = RAD_PER_DEG
 
 # Roll control power per dynamic-pressure-free unit: a_1delta = KB * V^2 (1/(m rad)).
 # From (B.31)-(B.32): k_s = 320.76 at V_min = 30 m/s and K_S = 487.9116 at V_max = 37 m/s give

@@ -23,8 +23,6 @@ from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
 NAN = float("nan")
-G_MPS2 = 9.81
-"""Gravity used by the thesis's designs (m/s^2)."""
 
 
 @dataclass(frozen=True)
@@ -121,16 +119,6 @@ def sat(x: float, limit: float) -> float:
 def smooth_sign(s: float, eps: float) -> float:
     """Boundary-layer sign function s / (|s| + eps) (section 2.1.6.1, quasi sliding mode)."""
     return s / (abs(s) + eps)
-
-
-def wrap_pi(angle_rad: float) -> float:
-    """Wrap an angle to (-pi, pi]; angles already in range are returned unchanged (exactly)."""
-    if -math.pi < angle_rad <= math.pi:
-        return angle_rad
-    a = math.fmod(angle_rad + math.pi, 2.0 * math.pi)
-    if a <= 0.0:
-        a += 2.0 * math.pi
-    return a - math.pi
 
 
 def wrap_sliding(angle_rad: float) -> float:

@@ -33,7 +33,9 @@ import math
 from dataclasses import dataclass, fields
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, wrap_pi
+from core.angles import wrap_pi
+from core.constants import G_MPS2
+from guidance.base import GuidanceInput, GuidanceOutput, sat
 
 _SIN_45 = math.sqrt(0.5)
 

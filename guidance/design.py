@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from guidance.base import G_MPS2
+from core.constants import G_MPS2
 from guidance.registry import names as registered_names
 from guidance.registry import params_class
 

@@ -40,7 +40,8 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
+from core.constants import G_MPS2
+from guidance.base import GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
 
 _SQRT_PI = math.sqrt(math.pi)
 

@@ -45,7 +45,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from guidance.base import GuidanceInput, wrap_pi
+from core.angles import wrap_pi
+from guidance.base import GuidanceInput
 
 _TWO_PI = 2.0 * math.pi
 V_FLOOR_MPS = 1.0

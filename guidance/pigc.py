@@ -33,7 +33,8 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from guidance.base import G_MPS2, GuidanceInput, GuidanceOutput, check_params, sat, smooth_sign
+from core.constants import G_MPS2
+from guidance.base import GuidanceInput, GuidanceOutput, check_params, sat, smooth_sign
 from guidance.rta import rta_sigma, rta_sigma_dot
 
 

@@ -25,8 +25,8 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
+from core.constants import G_MPS2
 from guidance.base import (
-    G_MPS2,
     GuidanceInput,
     GuidanceOutput,
     check_params,

@@ -23,7 +23,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from analysis.metrics import Metrics, compute
 from autopilot.base import RollInput
 from autopilot.longitudinal import (
     AirspeedHold,
@@ -37,6 +36,7 @@ from autopilot.registry import make_roll_autopilot
 from guidance.path import PathManager
 from guidance.registry import make_law
 from sim.log import NAMES, RunLog
+from sim.metrics import Metrics, compute
 from sim.scenario import Scenario
 from sim.sensors import SensorSuite
 from sim.wind import WindField

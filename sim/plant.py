@@ -17,12 +17,11 @@ servo of Appendix A (eq. A.1) on every channel and a DLE-55 power curve. This mo
 Units: SI and radians everywhere; degrees only in the initial-condition latitude/longitude
 fields (``*_deg``). Wind vectors point where the air moves TO (JSBSim's convention).
 
-Run ``python -m sim.plant --report`` (or ``yak54-report``) for the model's derived figures.
+``yak54sim report`` prints the model's derived figures (yak54sim/report.py).
 """
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import math
 import os
@@ -35,11 +34,10 @@ from pathlib import Path
 
 import numpy as np
 
-FT = 0.3048
-"""Metres per foot."""
-G0_MPS2 = 9.80665
-"""Standard gravity (JSBSim's), m/s^2."""
-DEG = math.pi / 180.0
+from core.constants import FT_M, G0_MPS2, KT_MPS, LBF_N, RAD_PER_DEG, SLUG_FT2_KGM2
+
+FT = FT_M
+DEG = RAD_PER_DEG
 
 # Model figures the loop and the report use (they restate aircraft/yak54/yak54.xml; the tests in
 # tests/test_plant.py measure them on the loaded model).
@@ -262,11 +260,11 @@ class Plant:
         self._r_m, self._r_n = _radii(self._home_lat_rad)
         self._cos_lat0 = math.cos(self._home_lat_rad)
         fdm = self._fdm
-        mass_kg = self._n_weight.get_double_value() * 4.4482216152605 / G0_MPS2
+        mass_kg = self._n_weight.get_double_value() * LBF_N / G0_MPS2
         self.mass_kg = mass_kg
         self.wing_area_m2 = fdm["metrics/Sw-sqft"] * FT * FT
         self.span_m = fdm["metrics/bw-ft"] * FT
-        self.ixx_kgm2 = fdm["inertia/ixx-slugs_ft2"] * 1.3558179483314
+        self.ixx_kgm2 = fdm["inertia/ixx-slugs_ft2"] * SLUG_FT2_KGM2
         self.alpha_stall_rad = ALPHA_STALL_RAD
         self.stall_speed_mps = self.stall_speed_at(650.0)
         self.last_trim: TrimResult | None = None
@@ -499,7 +497,7 @@ class Plant:
         key = model.lower()
         if key not in types:
             raise ValueError(f"turbulence model {model!r}: expected one of {sorted(types)}")
-        kt = 1852.0 / 3600.0
+        kt = KT_MPS
         levels = {"light": (3, 15.0 * kt), "moderate": (4, 30.0 * kt), "severe": (6, 45.0 * kt)}
         if isinstance(severity, str):
             if severity.lower() not in levels:
@@ -880,94 +878,3 @@ def isa_density(h_msl_m: float) -> float:
     """ISA density (kg/m^3) below 11 km: rho0 (T/T0)^(g/(R L) - 1)."""
     t = 288.15 - 0.0065 * h_msl_m
     return 1.225 * (t / 288.15) ** (G0_MPS2 / (287.05287 * 0.0065) - 1.0)
-
-
-# --------------------------------------------------------------------------------------------
-# report
-
-
-def max_level_speed(
-    plant: Plant, ic: InitialConditions, lo: float = 38.0, hi: float = 80.0
-) -> float:
-    """Largest airspeed (m/s) with a level trim at throttle <= 1 (bisection, 0.1 m/s)."""
-
-    def ok(v: float) -> bool:
-        try:
-            plant.reset(InitialConditions(**{**ic.__dict__, "airspeed_mps": v}))
-        except TrimRangeError:
-            return False
-        return True
-
-    if not ok(lo):
-        return float("nan")
-    while hi - lo > 0.1:
-        mid = 0.5 * (lo + hi)
-        if ok(mid):
-            lo = mid
-        else:
-            hi = mid
-    return lo
-
-
-def report(plant: Plant | None = None) -> str:
-    """Text report of the model's derived figures."""
-    plant = plant if plant is not None else Plant()
-    ic = InitialConditions()
-    lines = []
-    h = ic.home_alt_msl_m + ic.altitude_m
-    lines.append(
-        f"YAK-54 model: mass {plant.mass_kg:.2f} kg, S {plant.wing_area_m2:.3f} m^2, "
-        f"b {plant.span_m:.3f} m, Ixx {plant.ixx_kgm2:.4f} kg m^2, physics {plant.physics_hz} Hz"
-    )
-    lines.append(
-        f"Trim at {ic.altitude_m:.0f} m above a {ic.home_alt_msl_m:.0f} m MSL field "
-        f"(rho {isa_density(h):.4f} kg/m^3):"
-    )
-    lines.append(
-        "(surface and throttle columns are servo COMMANDS; positions are 0.1 deg closer to zero)"
-    )
-    lines.append(" V m/s  alpha deg  theta deg   phi deg  elev deg  ail deg  rud deg  thr    rpm")
-    for v in (28.0, 30.0, 33.0, 35.0, 38.0):
-        t = plant.reset(InitialConditions(airspeed_mps=v))
-        lines.append(
-            f" {v:5.1f}  {t.alpha_rad / DEG:9.3f}  {t.theta_rad / DEG:9.3f}  {t.phi_rad / DEG:8.3f}"
-            f"  {t.elevator_rad / DEG:8.3f}  {t.aileron_rad / DEG:7.3f}  {t.rudder_rad / DEG:7.3f}"
-            f"  {t.throttle:5.3f}  {t.rpm:5.0f}"
-        )
-    for v, ref in ((30.0, 320.76), (37.0, 487.9116)):
-        b = plant.measure_roll_control_power(v)
-        lines.append(
-            f"b(t,x) at {v:.0f} m/s: {b:.2f} rad/s^2/rad "
-            f"(thesis {ref}, {100 * (b / ref - 1):+.2f} %)"
-        )
-    for v in (30.0, 33.0, 37.0):
-        lp = plant.measure_roll_damping(v)
-        lines.append(f"roll subsidence at {v:.0f} m/s: L_p {lp:.2f} 1/s, tau {-1.0 / lp:.4f} s")
-    lines.append(
-        f"excess-power climb rate at full throttle, 30 m/s: "
-        f"{plant.measure_climb_rate(30.0):.1f} m/s"
-    )
-    lines.append(
-        f"1-g stall speed at {h:.0f} m MSL: {plant.stall_speed_at(h):.2f} m/s "
-        f"(CL_max {CL_MAX}, alpha_stall {ALPHA_STALL_RAD / DEG:.1f} deg)"
-    )
-    lines.append(f"maximum level speed: {max_level_speed(plant, ic):.1f} m/s")
-    return "\n".join(lines)
-
-
-def report_main(argv: list[str] | None = None) -> int:
-    """Console entry point ``yak54-report``."""
-    ap = argparse.ArgumentParser(description="Derived figures of the YAK-54 JSBSim model")
-    ap.add_argument("--report", action="store_true", help="print the report (default)")
-    ap.add_argument("--physics-hz", type=int, default=200)
-    args = ap.parse_args(argv)
-    try:
-        print(report(Plant(physics_hz=args.physics_hz)))
-    except PlantError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(report_main())

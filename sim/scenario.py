@@ -43,7 +43,7 @@ from pydantic import (
     model_validator,
 )
 
-from sim import units
+from core import units
 from sim.sensors import AhrsParams, AirspeedParams, BaroParams, GpsParams, SensorParams
 from sim.wind import GustParams, ShearParams, TurbulenceParams, WindParams
 

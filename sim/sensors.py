@@ -35,9 +35,10 @@ from typing import Any
 
 import numpy as np
 
-from guidance.base import wrap_pi
+from core.angles import wrap_pi
+from core.constants import RAD_PER_DEG
 
-DEG = math.pi / 180.0
+DEG = RAD_PER_DEG
 NOISE_BLOCK = 256
 """Samples of noise drawn per call to the generator (speed: one numpy call per 256 samples)."""
 

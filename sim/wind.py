@@ -35,9 +35,11 @@ from typing import Any
 
 import numpy as np
 
+from core.constants import FT_M
+
 TURBULENCE_MODELS = ("none", "dryden", "milspec", "tustin")
 JSBSIM_TURBULENCE = ("milspec", "tustin")
-FT = 0.3048
+FT = FT_M
 W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
 """MIL-F-8785C wind speed at 20 ft for light/moderate/severe turbulence (knots)."""
 KT = 0.514444

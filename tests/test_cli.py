@@ -11,8 +11,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from sim.cli import main
 from sim.log import NAMES
+from yak54sim.run import main
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
@@ -74,7 +74,7 @@ def test_sensor_rates_visible_in_log(tmp_path):
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "sim.cli", *args],
+        [sys.executable, "-m", "yak54sim.run", *args],
         capture_output=True,
         text=True,
         cwd=ROOT,

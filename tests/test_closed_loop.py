@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.metrics import time_to_stay_within
 from sim.loop import run
+from sim.metrics import time_to_stay_within
 from sim.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -13,10 +13,12 @@ import math
 import pytest
 from stand_in_laws import ConstantBank
 
-from guidance.base import G_MPS2, GuidanceInput, wrap_pi
+from core.angles import wrap_pi
+from core.constants import G_MPS2
+from guidance.base import GuidanceInput
 from guidance.path import PathManager, Waypoints
 from guidance.registry import law_class, make_law, names
-from sim.kinematic import KinematicConfig, simulate
+from reduced.kinematic import KinematicConfig, simulate
 
 
 def _north_line() -> PathManager:

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from guidance.design import DesignInputError, check, laws
 from guidance.registry import names
-from sim.check_design import main
+from yak54sim.check_design import main
 
 G = 9.81
 
@@ -196,7 +196,7 @@ def test_cli_bad_input_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str
 
 def test_cli_subprocess_unknown_law() -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "sim.check_design", "no_such_law"],
+        [sys.executable, "-m", "yak54sim.check_design", "no_such_law"],
         capture_output=True,
         text=True,
         timeout=60,

@@ -304,7 +304,7 @@ def test_reset_and_statelessness(law_cls):
 
 
 def _kin():
-    kin = pytest.importorskip("sim.kinematic")
+    kin = pytest.importorskip("reduced.kinematic")
     path_mod = pytest.importorskip("guidance.path")
     return kin, path_mod
 

@@ -17,10 +17,10 @@ import numpy as np
 import pytest
 from stand_in_laws import ConstantBank
 
-from analysis.metrics import overshoot_m, settle_time_s
 from guidance.path import MissionChange, Orbit, PathManager, Waypoints
 from guidance.registry import law_class, make_law, names
-from sim.kinematic import KinematicConfig, simulate
+from reduced.kinematic import KinematicConfig, simulate
+from sim.metrics import overshoot_m, settle_time_s
 
 V = 33.0
 LAG_LAWS = {"rta": 0.4, "pigc": 0.35, "manifold3d": 0.3}  # fall-back tau if Params has none

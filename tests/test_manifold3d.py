@@ -228,7 +228,7 @@ def test_manifold_chi_e_is_sigma_zero_at_zero_roll(y):
 
 
 def _kin():
-    kin = pytest.importorskip("sim.kinematic")
+    kin = pytest.importorskip("reduced.kinematic")
     path_mod = pytest.importorskip("guidance.path")
     return kin, path_mod
 

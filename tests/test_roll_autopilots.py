@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from autopilot.base import RollAutopilot, RollInput
 from autopilot.registry import make_roll_autopilot, roll_names, roll_params_class
 from autopilot.roll import LeadLagAutopilot, SMC1Autopilot, STAAutopilot
-from sim.lateral_model import (
+from reduced.lateral_model import (
     LateralModel,
     LateralParams,
     LateralState,

@@ -10,7 +10,7 @@ import pytest
 from autopilot.base import RollInput
 from autopilot.longitudinal import AirspeedHold, AirspeedInput, AltitudeHold, AltitudeInput
 from autopilot.registry import make_roll_autopilot
-from sim.lateral_model import fit_first_order_tau, simulate_roll
+from reduced.lateral_model import fit_first_order_tau, simulate_roll
 from sim.plant import InitialConditions, Plant
 
 DEG = math.pi / 180.0

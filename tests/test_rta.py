@@ -14,12 +14,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analysis.metrics import overshoot_m, settle_time_s
 from guidance.base import GuidanceInput
 from guidance.path import Orbit, PathManager, Waypoints
 from guidance.registry import make_law
 from guidance.rta import RTALaw
-from sim.kinematic import KinematicConfig, simulate
+from reduced.kinematic import KinematicConfig, simulate
+from sim.metrics import overshoot_m, settle_time_s
 
 
 def test_defaults_are_table_4_1_with_gains_converted_from_degrees() -> None:

@@ -12,7 +12,7 @@ import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sim import units
+from core import units
 from sim.scenario import (
     DOC_PATH,
     Scenario,

@@ -1,9 +1,9 @@
-"""``check-design``: print the thesis's design conditions for a law and a parameter set.
+"""``yak54sim check-design``: print the thesis's design conditions for a law and a parameter set.
 
 Usage::
 
-    check-design LAW [--set name=value ...]
-    check-design --list
+    yak54sim check-design LAW [--set name=value ...]
+    yak54sim check-design --list
 
 Exit status: 0 when every gating condition holds, 1 when one fails, 2 on bad input (unknown
 law, unknown parameter, unparsable value). Angles are in radians, as in the laws' Params.
@@ -11,24 +11,12 @@ law, unknown parameter, unparsable value). Angles are in radians, as in the laws
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Sequence
 
 from guidance.design import DesignInputError, check, laws
-
-EXIT_PASS = 0
-EXIT_FAIL = 1
-EXIT_BAD_INPUT = 2
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors with exit status 2 and no traceback."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.print_usage(sys.stderr)
-        print(f"check-design: error: {message}", file=sys.stderr)
-        raise SystemExit(EXIT_BAD_INPUT)
+from yak54sim.cli import subcommand_parser
+from yak54sim.exit_codes import BAD_INPUT, FAILED, OK
 
 
 def _parse_sets(items: Sequence[str]) -> dict[str, str]:
@@ -42,11 +30,10 @@ def _parse_sets(items: Sequence[str]) -> dict[str, str]:
     return out
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status (also used by the console script)."""
-    parser = _Parser(
-        prog="check-design",
-        description="Evaluate the thesis's sliding-mode design conditions for a law.",
+def main(argv: Sequence[str] | None = None, prog: str = "yak54sim check-design") -> int:
+    """``yak54sim check-design``; returns the exit status."""
+    parser = subcommand_parser(
+        prog, "Evaluate the thesis's sliding-mode design conditions for a law."
     )
     parser.add_argument("law", nargs="?", help="law name (see --list)")
     parser.add_argument(
@@ -62,16 +49,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.list:
         for name in laws():
             print(name)
-        return EXIT_PASS
+        return OK
     if not args.law:
         parser.error("a LAW is required (or --list)")
     try:
         report = check(args.law, _parse_sets(args.sets))
     except DesignInputError as exc:
-        print(f"check-design: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return BAD_INPUT
     print(report.format())
-    return EXIT_PASS if report.passed else EXIT_FAIL
+    return OK if report.passed else FAILED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -37,7 +37,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-DEG = math.pi / 180.0
+from core.constants import G_MPS2, RAD_PER_DEG
+
+DEG = RAD_PER_DEG
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,7 @@ class LateralParams:
     ixx_kgm2: float = 0.9572
     izz_kgm2: float = 2.05
     ixz_kgm2: float = 0.0
-    g_mps2: float = 9.81
+    g_mps2: float = G_MPS2
     cy0: float = 0.0
     cy_beta: float = -0.2707
     cy_da: float = 0.0

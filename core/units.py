@@ -13,12 +13,10 @@ mapping; every other key passes through unchanged. ``to_boundary(to_internal(d))
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
-DEG_PER_RAD = 180.0 / math.pi
-RAD_PER_DEG = math.pi / 180.0
+from core.constants import DEG_PER_RAD, RAD_PER_DEG
 
 # (boundary suffix, internal suffix); the longer internal suffix first so "_radps" is not
 # mistaken for "_rad" when converting back.

@@ -23,7 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from guidance.base import G_MPS2, GuidanceLaw
+from core.constants import G_MPS2
+from guidance.base import GuidanceLaw
 from guidance.path import PathManager
 
 

@@ -1,4 +1,5 @@
-"""``run-scenario FILE [--out DIR] [--set KEY=VALUE ...] [--no-plots] [--quiet]``.
+"""``yak54sim run FILE [--out DIR] [--set KEY=VALUE ...] [--no-plots] [--quiet]``, also
+installed as ``run-scenario FILE ...``: fly one scenario and write its run folder.
 
 Exit codes: 0 the run completed; 2 bad input (nothing is written); 1 the run diverged or crashed
 (the reason is in ``summary.json``; the log of every step flown is kept, except for a crash
@@ -23,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from sim.scenario import ScenarioError, load_scenario
+from yak54sim.cli import subcommand_parser
 
 
 def versions() -> dict[str, str]:
@@ -76,8 +78,8 @@ def _clear_run_folder(out: Path) -> None:
             png.unlink()
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="run-scenario", description=__doc__.split("\n\n")[0])
+def build_parser(prog: str = "run-scenario") -> argparse.ArgumentParser:
+    p = subcommand_parser(prog, __doc__.split("\n\n")[0])
     p.add_argument("file", type=Path, help="scenario YAML file")
     p.add_argument(
         "--out", type=Path, default=None, help="run folder (default: <output.dir>/<scenario name>)"
@@ -103,8 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+def main(argv: list[str] | None = None, prog: str = "run-scenario") -> int:
+    """``yak54sim run`` / ``run-scenario``; returns the exit code."""
+    args = build_parser(prog).parse_args(argv)
     overrides = list(args.overrides)
     if args.seed is not None:
         overrides.append(f"seed={args.seed}")

@@ -1,0 +1,91 @@
+"""``yak54sim SUBCOMMAND [ARGS]``: the one command-line front door.
+
+Each subcommand is a thin layer over a library function, in its own module, imported only when
+it is called (so ``yak54sim --help`` and a bad argument cost no JSBSim, pandas or matplotlib
+start). Shared conventions: the exit codes of :mod:`yak54sim.exit_codes` (listed by every
+``--help``), ``--quiet`` to print nothing but errors, ``--out`` for where results go, and
+``--json`` where a result is printed.
+
+``run-scenario FILE ...`` is the same as ``yak54sim run FILE ...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from yak54sim.exit_codes import BAD_INPUT, EPILOG
+
+# name -> (module with ``main(argv, prog) -> int``, one-line description)
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "run": ("yak54sim.run", "fly one scenario and write its run folder (= run-scenario)"),
+    "check-design": (
+        "yak54sim.check_design",
+        "evaluate the thesis's design conditions for a law and a parameter set",
+    ),
+    "report": ("yak54sim.report", "the plant's derived figures: trim table, b(t,x), envelope"),
+    "docs": ("yak54sim.docs", "regenerate the generated reference pages under docs/"),
+}
+
+
+def _overview() -> str:
+    width = max(len(name) for name in SUBCOMMANDS)
+    rows = [f"  {name:<{width}}  {desc}" for name, (_, desc) in SUBCOMMANDS.items()]
+    return (
+        "usage: yak54sim SUBCOMMAND [ARGS]   (yak54sim SUBCOMMAND --help for its arguments)\n\n"
+        "Flight-dynamics simulator for sliding-mode lateral guidance of a scaled YAK-54 UAV.\n\n"
+        "subcommands:\n" + "\n".join(rows) + "\n\n" + EPILOG + "\n"
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Dispatch ``argv`` (default ``sys.argv[1:]``) to a subcommand; returns its exit code."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    if not args or args[0] in ("-h", "--help", "help"):
+        sys.stdout.write(_overview())
+        return 0 if args else BAD_INPUT
+    if args[0] == "--version":
+        from importlib import metadata
+
+        print(f"yak54sim {metadata.version('yak54sim')}")
+        return 0
+    name, rest = args[0], args[1:]
+    if name not in SUBCOMMANDS:
+        import difflib
+
+        close = difflib.get_close_matches(name, list(SUBCOMMANDS), n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        print(
+            f"yak54sim: error: unknown subcommand {name!r}{hint} (known: {', '.join(SUBCOMMANDS)})",
+            file=sys.stderr,
+        )
+        return BAD_INPUT
+    module = importlib.import_module(SUBCOMMANDS[name][0])
+    return int(module.main(rest, prog=f"yak54sim {name}"))
+
+
+def subcommand_parser(prog: str, description: str) -> argparse.ArgumentParser:
+    """An argument parser with the shared conventions: the exit-code table as epilog, and
+    usage errors reported as bad input (exit 2) without a traceback."""
+    return _Parser(
+        prog=prog,
+        description=description,
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(BAD_INPUT)
+
+
+def run_scenario_main() -> int:
+    """Console entry point ``run-scenario`` (the design card's name for ``yak54sim run``)."""
+    from yak54sim.run import main as run_main
+
+    return int(run_main(sys.argv[1:], prog="run-scenario"))

@@ -1,0 +1,68 @@
+"""``yak54sim docs [--check]``: regenerate the reference pages under ``docs/`` from the code.
+
+Every generated page is listed in :data:`PAGES` (path relative to the project root, and the
+function that writes its text). ``--check`` writes nothing and exits 1 when a page differs from
+what the code gives (the test suite runs the same comparison).
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from yak54sim.cli import subcommand_parser
+from yak54sim.exit_codes import FAILED, OK, OUTPUT_ERROR
+
+ROOT = Path(__file__).resolve().parent.parent
+"""The project root (``docs/`` is beside the packages)."""
+
+PAGES: dict[str, str] = {
+    "docs/scenarios.md": "sim.scenario:schema_markdown",
+    "docs/log-format.md": "sim.log:markdown_doc",
+}
+"""Generated page -> ``module:function`` returning its text."""
+
+
+def generator(page: str) -> Callable[[], str]:
+    """The function that produces ``page``'s text."""
+    module, _, func = PAGES[page].partition(":")
+    return getattr(importlib.import_module(module), func)
+
+
+def stale_pages(root: Path = ROOT) -> list[str]:
+    """Pages whose file differs from what the code generates."""
+    out = []
+    for page in PAGES:
+        path = root / page
+        if not path.is_file() or path.read_text(encoding="utf-8") != generator(page)():
+            out.append(page)
+    return out
+
+
+def main(argv: Sequence[str] | None = None, prog: str = "yak54sim docs") -> int:
+    """Regenerate (or with ``--check`` compare) every page of :data:`PAGES`."""
+    ap = subcommand_parser(prog, "Regenerate the generated reference pages under docs/.")
+    ap.add_argument("--check", action="store_true", help="compare only; exit 1 if any is stale")
+    ap.add_argument("--out", type=Path, default=ROOT, help="project root to write under")
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    args = ap.parse_args(argv)
+    if args.check:
+        stale = stale_pages(args.out)
+        for page in stale:
+            print(f"{prog}: stale: {page} (regenerate with `yak54sim docs`)", file=sys.stderr)
+        return FAILED if stale else OK
+    for page in PAGES:
+        path = args.out / page
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_name(path.name + ".part")
+            tmp.write_text(generator(page)(), encoding="utf-8")
+            tmp.replace(path)
+        except OSError as exc:
+            print(f"{prog}: error: cannot write {path}: {exc.strerror or exc}", file=sys.stderr)
+            return OUTPUT_ERROR
+        if not args.quiet:
+            print(f"wrote {path}")
+    return OK
