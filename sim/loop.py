@@ -142,8 +142,7 @@ def run(
         alt_hold = AltitudeHold(scenario.altitude_params(trim))
         spd_hold = AirspeedHold(scenario.airspeed_params(trim))
         yaw_damper = YawDamper(scenario.yaw_damper_params(trim))
-        alt_ref = scenario.autopilot.altitude_ref_m
-        v_ref = scenario.autopilot.airspeed_ref_mps
+        alt_ref, v_ref = scenario.references()
     except ValueError as exc:
         raise SetupError(f"{scenario.source}: {exc}") from None
 

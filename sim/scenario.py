@@ -44,6 +44,7 @@ from pydantic import (
 )
 
 from core import units
+from sim.plant_params import PlantParams
 from sim.sensors import AhrsParams, AirspeedParams, BaroParams, GpsParams, SensorParams
 from sim.wind import GustParams, ShearParams, TurbulenceParams, WindParams
 
@@ -899,6 +900,15 @@ class Scenario(_M):
     def yaw_damper_params(self, trim: Any = None) -> Any:
         """YawDamper.Params with the overrides and trim fields from ``trim``."""
         return self._longitudinal_params("yaw_damper", trim)
+
+    def references(self) -> tuple[float, float]:
+        """(altitude_ref_m, airspeed_ref_mps): the references of the altitude and airspeed
+        holds (m above home, m/s), resolved (they default to the initial state)."""
+        return self.autopilot.altitude_ref_m, self.autopilot.airspeed_ref_mps
+
+    def plant_params(self) -> PlantParams:
+        """The plant-uncertainty record (sim/plant_params.py) the plant is built with."""
+        return PlantParams()
 
     def sensor_params(self) -> SensorParams:
         """SI sensor parameters."""

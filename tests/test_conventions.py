@@ -17,7 +17,7 @@ from core.angles import wrap_pi
 from core.constants import G_MPS2
 from guidance.base import GuidanceInput
 from guidance.path import PathManager, Waypoints
-from guidance.registry import law_class, make_law, names
+from guidance.registry import make_law, names
 from reduced.kinematic import KinematicConfig, simulate
 
 
@@ -71,10 +71,6 @@ def test_wrap_pi_interval():
 
 @pytest.mark.parametrize("name", names())
 def test_every_law_banks_left_when_right_of_the_path(name):
-    try:
-        law_class(name)
-    except ModuleNotFoundError as exc:  # pragma: no cover - only while a law is being written
-        pytest.skip(f"module of law {name!r} not written yet: {exc}")
     for y in (5.0, 50.0, 500.0):
         law = make_law(name)
         out = law.command(GuidanceInput(y_m=y, chi_e_rad=0.0, phi_rad=0.0, v_mps=33.0))

@@ -304,8 +304,9 @@ def test_reset_and_statelessness(law_cls):
 
 
 def _kin():
-    kin = pytest.importorskip("reduced.kinematic")
-    path_mod = pytest.importorskip("guidance.path")
+    from guidance import path as path_mod
+    from reduced import kinematic as kin
+
     return kin, path_mod
 
 

@@ -18,18 +18,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from guidance.base import GuidanceInput, GuidanceLaw
-from guidance.registry import law_class, make_law, names
+from guidance.base import GuidanceInput
+from guidance.registry import make_law, names
 
 LAWS = names()
-
-
-def _law_or_skip(name: str) -> GuidanceLaw:
-    try:
-        law_class(name)
-    except ModuleNotFoundError as exc:  # pragma: no cover - only while a law is being written
-        pytest.skip(f"module of law {name!r} not written yet: {exc}")
-    return make_law(name)
 
 
 def test_all_eight_thesis_laws_are_registered():
@@ -57,7 +49,7 @@ _SETTINGS = settings(
 @_SETTINGS
 @given(inputs=st.lists(finite_inputs, min_size=1, max_size=6))
 def test_phi_ref_bounded_for_any_finite_input(name, inputs):
-    law = _law_or_skip(name)
+    law = make_law(name)
     phi_max = law.params.phi_max_rad
     for inp in inputs:
         out = law.command(inp)
@@ -77,7 +69,7 @@ straight = st.tuples(
 @_SETTINGS
 @given(states=st.lists(straight, min_size=1, max_size=5), dt=st.sampled_from([0.02, 0.05]))
 def test_odd_symmetry_on_straight_legs(name, states, dt):
-    law_pos, law_neg = _law_or_skip(name), make_law(name)
+    law_pos, law_neg = make_law(name), make_law(name)
     for y, chi_e, phi, v in states:
         a = law_pos.command(GuidanceInput(y, chi_e, phi, v, dt_s=dt))
         b = law_neg.command(GuidanceInput(-y, -chi_e, -phi, v, dt_s=dt))
@@ -93,7 +85,7 @@ _FIELDS = ("y_m", "chi_e_rad", "phi_rad", "v_mps", "chi_r_dot_radps", "curvature
 @pytest.mark.parametrize("field", _FIELDS)
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
 def test_non_finite_input_raises(name, field, bad):
-    law = _law_or_skip(name)
+    law = make_law(name)
     good = GuidanceInput(10.0, 0.1, 0.05, 33.0, 0.0, 0.0, 0.02)
     with pytest.raises(ValueError, match=field):
         law.command(dataclasses.replace(good, **{field: bad}))
@@ -101,14 +93,14 @@ def test_non_finite_input_raises(name, field, bad):
 
 @pytest.mark.parametrize("name", LAWS)
 def test_make_law_rejects_unknown_params(name):
-    _law_or_skip(name)
+    make_law(name)
     with pytest.raises(KeyError, match="no_such_gain"):
         make_law(name, {"no_such_gain": 1.0})
 
 
 @pytest.mark.parametrize("name", LAWS)
 def test_params_are_frozen_and_overridable(name):
-    law = _law_or_skip(name)
+    law = make_law(name)
     params = law.params
     assert dataclasses.is_dataclass(params)
     assert 0.0 < params.phi_max_rad < math.pi / 2
@@ -122,7 +114,7 @@ def test_params_are_frozen_and_overridable(name):
 
 @pytest.mark.parametrize("name", LAWS)
 def test_reset_restores_the_first_response(name):
-    law = _law_or_skip(name)
+    law = make_law(name)
     inp = GuidanceInput(3.0, -0.05, 0.02, 33.0)
     first = law.command(inp).phi_ref_rad
     for _ in range(500):

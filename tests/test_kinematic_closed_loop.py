@@ -18,7 +18,7 @@ import pytest
 from stand_in_laws import ConstantBank
 
 from guidance.path import MissionChange, Orbit, PathManager, Waypoints
-from guidance.registry import law_class, make_law, names
+from guidance.registry import make_law, names
 from reduced.kinematic import KinematicConfig, simulate
 from sim.metrics import overshoot_m, settle_time_s
 
@@ -37,10 +37,6 @@ SCENARIOS = {
 
 
 def _law_and_cfg(name: str):
-    try:
-        law_class(name)
-    except ModuleNotFoundError as exc:  # pragma: no cover - only while a law is being written
-        pytest.skip(f"module of law {name!r} not written yet: {exc}")
     law = make_law(name)
     tau = None
     if name in LAG_LAWS:

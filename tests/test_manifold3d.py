@@ -228,8 +228,9 @@ def test_manifold_chi_e_is_sigma_zero_at_zero_roll(y):
 
 
 def _kin():
-    kin = pytest.importorskip("reduced.kinematic")
-    path_mod = pytest.importorskip("guidance.path")
+    from guidance import path as path_mod
+    from reduced import kinematic as kin
+
     return kin, path_mod
 
 

@@ -3,7 +3,6 @@ overrides, perturb, YAML round trip, deg<->rad at the boundary, generated docs u
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from pathlib import Path
 
@@ -382,10 +381,6 @@ def test_every_schema_field_has_description_and_unit():
     assert len(seen) >= 15
 
 
-@pytest.mark.skipif(
-    importlib.util.find_spec("sim.plant") is None,
-    reason="sim.plant is not there yet (plant engineer's module)",
-)
 def test_plant_ic_builds_initial_conditions():
     from sim.plant import InitialConditions
 

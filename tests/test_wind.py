@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
 
 import numpy as np
@@ -182,10 +181,7 @@ def test_windfield_rejects_bad_turbulence(turb):
 
 # ---- JSBSim: turbulence reproducible by seed --------------------------------------------------
 
-HAVE_PLANT = importlib.util.find_spec("sim.plant") is not None
 
-
-@pytest.mark.skipif(not HAVE_PLANT, reason="sim.plant is not there yet (plant engineer's module)")
 def test_jsbsim_turbulence_same_seed_reproducible_other_seed_differs():
     from sim.plant import InitialConditions, Plant
     from sim.scenario import scenario_from_dict
