@@ -1,0 +1,75 @@
+"""The process pool (yak54sim.sweep.pool): every outcome recorded, faults contained, results
+independent of the worker count."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+import sweep_faults  # noqa: F401 - registers the fault-injection laws here too
+
+from sim.loop import run
+from sim.scenario import load_scenario, perturb, scenario_from_dict
+from yak54sim.sweep.pool import RunJob, map_runs
+
+
+def _job(key: str, law: str, seed: int, duration_s: float = 6.0, **kw) -> RunJob:
+    base = load_scenario("scenarios/loiter.yaml")
+    s = perturb(base, {"guidance.law": law, "duration_s": duration_s})
+    return RunJob(key, s.to_yaml(), seed, **kw)
+
+
+def test_faults_are_recorded_and_the_others_complete():
+    jobs = [
+        _job("ok-a", "sigma_p", 3),
+        _job("diverge", "test_diverge", 4),
+        _job("hang", "test_hang", 5),
+        _job("die", "test_die", 6),
+        _job("ok-b", "pigc", 7),
+    ]
+    t0 = time.perf_counter()
+    out = {
+        o.key: o
+        for o in map_runs(jobs, workers=2, timeout_s=3.0, progress=False, preload=["sweep_faults"])
+    }
+    assert set(out) == {j.key for j in jobs}
+    assert out["ok-a"].status == out["ok-b"].status == "completed"
+    assert out["diverge"].status == "diverged"
+    assert "injected divergence" in out["diverge"].reason
+    assert out["hang"].status == "timeout"
+    assert 3.0 <= out["hang"].wall_s < 10.0
+    assert out["die"].status == "crashed"
+    assert "worker process died (signal 9)" in out["die"].reason
+    # the hang cost its timeout and grace, not the sleep (3600 s) of the law
+    assert time.perf_counter() - t0 < 60.0
+
+
+def test_outcome_equals_a_run_in_this_process_for_any_worker_count():
+    jobs = [_job(f"r{k}", law, 20 + k, keep_log=k == 0) for k, law in enumerate(["l1", "pigc"])]
+    one = {o.key: o for o in map_runs(jobs, workers=1, progress=False)}
+    two = {o.key: o for o in map_runs(jobs, workers=2, progress=False)}
+    for job in jobs:
+        scenario = scenario_from_dict(__import__("yaml").safe_load(job.scenario_yaml))
+        here = run(scenario, seed=job.seed)
+        expected = {
+            k: (math.nan if v is None else float(v)) for k, v in here.metrics.as_dict().items()
+        }
+        for outcomes in (one, two):
+            got = outcomes[job.key].metrics
+            assert got.keys() == expected.keys()
+            for name, value in expected.items():
+                assert got[name] == value or (math.isnan(got[name]) and math.isnan(value))
+    assert one["r0"].log.equals(
+        run(
+            scenario_from_dict(__import__("yaml").safe_load(jobs[0].scenario_yaml)),
+            seed=jobs[0].seed,
+        ).log
+    )
+    assert one["r1"].log is None
+
+
+def test_duplicate_keys_refused():
+    job = _job("same", "sigma_p", 1)
+    with pytest.raises(ValueError, match="duplicate job keys"):
+        list(map_runs([job, job], workers=1, progress=False))

@@ -1,0 +1,20 @@
+"""Monte Carlo sweeps: many runs of one scenario with drawn inputs, on a local process pool or
+an existing Dask cluster, with resumable results and paired law-vs-law statistics.
+
+Modules, lowest first:
+
+* :mod:`~yak54sim.sweep.seeding`: stable key hashes and the per-(run, key) seed sequences;
+* :mod:`~yak54sim.sweep.distributions`: the ``vary:`` distributions (inverse CDFs);
+* :mod:`~yak54sim.sweep.samplers`: uniforms per (run, key) from ``random``, ``lhs``, ``sobol``;
+* :mod:`~yak54sim.sweep.sweepfile`: the sweep-file schema, loading and its errors;
+* :mod:`~yak54sim.sweep.plan`: the plan (every run's resolved scenario and seed) built before
+  anything is flown;
+* :mod:`~yak54sim.sweep.worker` and :mod:`~yak54sim.sweep.pool`: one job flown by
+  ``sim.loop.run`` in a worker, and the one process pool of the project (local or Dask);
+* :mod:`~yak54sim.sweep.store`: atomic per-run result files, compaction into
+  ``results.parquet`` and ``results.csv``, what is done (for ``--resume``);
+* :mod:`~yak54sim.sweep.retention`: which runs keep their 50 Hz logs;
+* :mod:`~yak54sim.sweep.stats`, :mod:`~yak54sim.sweep.figures`, :mod:`~yak54sim.sweep.report`:
+  statistics, plots and the report;
+* :mod:`~yak54sim.sweep.cli`: ``yak54sim sweep``, ``sweep-report`` and ``sweep-rerun``.
+"""

@@ -1,0 +1,151 @@
+"""What runs inside a sweep worker: one :class:`~yak54sim.sweep.pool.RunJob` in, one
+:class:`~yak54sim.sweep.pool.RunOutcome` out, through ``sim.loop.run`` (the one code path of a
+single run; there is no second copy of the loop).
+
+A worker process keeps what it can build once: the imports, the modules named in ``preload``
+(user laws registering themselves) and, when the core provides it, a ``sim.context.RunContext``
+handed to every ``run(..., context=ctx)`` (the model and trims reused only where that is exactly
+the same computation). JSBSim's ``FGFDMExec`` cannot be pickled, so nothing of the plant crosses a
+process boundary: a job is plain text (the resolved scenario YAML) and a seed.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import math
+import threading
+import time
+import traceback
+from collections.abc import Sequence
+from typing import Any
+
+from yak54sim.sweep.pool import RunJob, RunOutcome
+
+_LOCAL = threading.local()
+_PRELOADED: set[str] = set()
+
+
+class RunTimeout(BaseException):  # noqa: N818 - derives BaseException so run() cannot swallow it
+    """Raised from the progress hook when a run passes its wall-clock budget."""
+
+
+def preload(modules: Sequence[str]) -> None:
+    """Import each module once per process (user laws register themselves on import)."""
+    for name in modules:
+        if name not in _PRELOADED:
+            importlib.import_module(name)
+            _PRELOADED.add(name)
+
+
+def run_context() -> Any:
+    """This thread's long-lived ``sim.context.RunContext``, or None while the core has none."""
+    ctx = getattr(_LOCAL, "context", None)
+    if ctx is None:
+        try:
+            from sim.context import RunContext
+        except ImportError:
+            ctx = False
+        else:
+            ctx = RunContext()
+        _LOCAL.context = ctx
+    return ctx or None
+
+
+def _accepts_context() -> bool:
+    from sim.loop import run
+
+    return "context" in inspect.signature(run).parameters
+
+
+def _clean_metrics(metrics: dict[str, Any]) -> dict[str, float]:
+    out = {}
+    for name, value in metrics.items():
+        if value is None:
+            out[name] = math.nan
+        elif isinstance(value, bool):
+            out[name] = float(value)
+        elif isinstance(value, (int, float)):
+            out[name] = float(value)
+    return out
+
+
+def execute(job: RunJob, timeout_s: float | None = None) -> RunOutcome:
+    """Fly ``job`` with ``sim.loop.run``; never raises for a run's own failure.
+
+    Status: ``completed``, ``diverged`` or ``crashed`` as ``run()`` says; ``crashed`` also for a
+    scenario the worker cannot build (reason and traceback in ``error``); ``timeout`` when the
+    run passed ``timeout_s`` seconds of wall clock (checked every simulated second).
+    """
+    import yaml
+
+    from sim.loop import run
+    from sim.scenario import scenario_from_dict
+
+    t0 = time.perf_counter()
+    try:
+        scenario = scenario_from_dict(yaml.safe_load(job.scenario_yaml), f"sweep job {job.key}")
+        kwargs: dict[str, Any] = {}
+        ctx = run_context()
+        if ctx is not None and _accepts_context():
+            kwargs["context"] = ctx
+        if timeout_s is not None:
+            deadline = t0 + timeout_s
+
+            def progress(k: int, n: int) -> None:
+                if time.perf_counter() > deadline:
+                    raise RunTimeout(f"wall-clock timeout {timeout_s:g} s")
+
+            kwargs["progress"] = progress
+        result = run(scenario, seed=job.seed, duration_s=job.duration_s, **kwargs)
+    except RunTimeout as exc:
+        return RunOutcome(job.key, "timeout", str(exc), {}, time.perf_counter() - t0, None, None)
+    except Exception as exc:  # a defect or a refused scenario: recorded, the sweep goes on
+        return RunOutcome(
+            job.key,
+            "crashed",
+            f"{type(exc).__name__}: {exc}",
+            {},
+            time.perf_counter() - t0,
+            None,
+            traceback.format_exc(),
+        )
+    return RunOutcome(
+        job.key,
+        result.status,
+        result.reason,
+        _clean_metrics(result.metrics.as_dict()),
+        time.perf_counter() - t0,
+        result.log if job.keep_log else None,
+        None,
+    )
+
+
+def execute_in_thread(job: RunJob, timeout_s: float | None, modules: Sequence[str]) -> RunOutcome:
+    """:func:`execute` for a Dask task: preload, then a hard wall-clock limit on top of the
+    per-second check (a step that never returns is abandoned in its thread and recorded as a
+    timeout; that Dask worker keeps one stuck thread until it is restarted)."""
+    preload(modules)
+    if timeout_s is None:
+        return execute(job, None)
+    box: list[RunOutcome] = []
+    thread = threading.Thread(target=lambda: box.append(execute(job, timeout_s)), daemon=True)
+    t0 = time.perf_counter()
+    thread.start()
+    thread.join(timeout_s + hard_grace_s(timeout_s))
+    if box:
+        return box[0]
+    return RunOutcome(
+        job.key,
+        "timeout",
+        f"wall-clock timeout {timeout_s:g} s (the step never returned)",
+        {},
+        time.perf_counter() - t0,
+        None,
+        None,
+    )
+
+
+def hard_grace_s(timeout_s: float) -> float:
+    """Extra wall time before a run that does not reach its per-second check is killed (s)."""
+    return max(2.0, 0.1 * timeout_s)
