@@ -27,6 +27,15 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     ),
     "report": ("yak54sim.report", "the plant's derived figures: trim table, b(t,x), envelope"),
     "docs": ("yak54sim.docs", "regenerate the generated reference pages under docs/"),
+    "sweep": (
+        "yak54sim.sweep.cli",
+        "fly a Monte Carlo sweep file (plan, resumable results, report)",
+    ),
+    "sweep-report": ("yak54sim.sweep.report", "regenerate a sweep's report from its results"),
+    "sweep-rerun": (
+        "yak54sim.sweep.rerun",
+        "fly one row of a sweep alone (same log, byte for byte)",
+    ),
 }
 
 

@@ -1,0 +1,185 @@
+"""``yak54sim sweep FILE [--workers N] [--dask ADDRESS] [--out DIR] [--resume] [--dry-run]``:
+fly a Monte Carlo sweep (scenarios/sweeps/*.yaml, docs/sweeps.md) and write its report.
+
+The plan (every row's resolved scenario and seed) is written to DIR/plan.parquet before anything
+is flown; --dry-run stops there, with histograms of every drawn key in DIR/figures/draws.png.
+Rows are recorded as they finish (DIR/parts/), so a killed sweep loses nothing finished and
+--resume flies exactly the plan minus what is done. Runs that diverge, crash or pass the
+timeout are results: they are recorded with their reason and the sweep goes on (exit 0 once
+every row is recorded). DIR/results.parquet and results.csv hold one row per (run, variant);
+DIR/report.md and report.html the statistics (regenerate with `yak54sim sweep-report DIR`).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from yak54sim.cli import subcommand_parser
+from yak54sim.exit_codes import (
+    BAD_INPUT,
+    BUSY,
+    INTERRUPTED_SIGINT,
+    INTERRUPTED_SIGTERM,
+    OK,
+    OUTPUT_ERROR,
+)
+
+
+class _Terminated(BaseException):  # noqa: N818 - a signal, not an error
+    pass
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise _Terminated()
+
+
+def build_parser(prog: str):
+    ap = subcommand_parser(prog, __doc__.split("\n\n")[0].split(":", 1)[1].strip())
+    ap.description = __doc__
+    ap.add_argument("file", type=Path, help="sweep file (YAML)")
+    ap.add_argument(
+        "--out", type=Path, default=None, help="sweep folder (default runs/sweeps/NAME)"
+    )
+    ap.add_argument(
+        "--workers", type=int, default=None, help="local worker processes (default: all cores)"
+    )
+    ap.add_argument(
+        "--dask",
+        default=None,
+        metavar="ADDRESS",
+        help="fly on an existing Dask scheduler, e.g. tcp://host:8786 "
+        "(default: $YAK54SIM_DASK_ADDRESS, else local processes)",
+    )
+    ap.add_argument("--resume", action="store_true", help="fly the plan minus what is recorded")
+    ap.add_argument("--force", action="store_true", help="discard the sweep in --out, start over")
+    ap.add_argument("--dry-run", action="store_true", help="write the plan and histograms, stop")
+    ap.add_argument(
+        "--timeout", type=float, default=None, metavar="S", help="wall-clock limit per run (s)"
+    )
+    ap.add_argument("--no-report", action="store_true", help="do not write report.md/html")
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return ap
+
+
+def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep") -> int:
+    """``yak54sim sweep``; returns the exit code."""
+    args = build_parser(prog).parse_args(argv)
+    if args.workers is not None and args.workers < 1:
+        print(f"{prog}: error: --workers {args.workers}: must be >= 1", file=sys.stderr)
+        return BAD_INPUT
+    if args.timeout is not None and not args.timeout > 0:
+        print(f"{prog}: error: --timeout {args.timeout}: must be > 0", file=sys.stderr)
+        return BAD_INPUT
+    if args.resume and args.force:
+        print(f"{prog}: error: --resume and --force exclude each other", file=sys.stderr)
+        return BAD_INPUT
+    from yak54sim.sweep import runner, store
+    from yak54sim.sweep.sweepfile import SweepError, load_sweep
+
+    try:
+        sweep = load_sweep(args.file)
+    except SweepError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return BAD_INPUT
+    out = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
+    dask_address = args.dask or os.environ.get("YAK54SIM_DASK_ADDRESS") or None
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a))
+
+    old_term = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        with store.locked(out):
+            try:
+                plan, done = runner.prepare(sweep, out, resume=args.resume, force=args.force)
+            except (runner.FolderError, SweepError) as exc:
+                print(f"{prog}: error: {exc}", file=sys.stderr)
+                return BAD_INPUT
+            n_runs = int(plan["run"].max()) + 1
+            variants = list(dict.fromkeys(plan["variant"]))
+            say(
+                f"{sweep.name}: {n_runs} draws x {len(variants)} variant(s) "
+                f"({', '.join(variants)}) = {len(plan)} rows; plan in {out / store.PLAN}"
+            )
+            if args.dry_run:
+                from yak54sim.sweep.figures import draws_figure
+
+                path = out / "figures" / "draws.png"
+                path.parent.mkdir(exist_ok=True)
+                fig = draws_figure(plan, sweep.spec)
+                fig.savefig(path, dpi=100, bbox_inches="tight")
+                say(f"dry run: histograms of the draws in {path}; nothing flown")
+                return OK
+            if done:
+                say(f"resume: {len(done)} rows recorded, {len(plan) - len(done)} to fly")
+            t0 = time.perf_counter()
+            interrupted = None
+            try:
+                stats = runner.fly(
+                    sweep,
+                    out,
+                    plan,
+                    done,
+                    args.workers,
+                    dask_address,
+                    args.timeout,
+                    progress=None if not args.quiet else False,
+                )
+            except KeyboardInterrupt:
+                interrupted = INTERRUPTED_SIGINT
+            except _Terminated:
+                interrupted = INTERRUPTED_SIGTERM
+            if interrupted is not None:
+                results = store.compact(out, plan)
+                print(
+                    f"{prog}: interrupted: {len(results)} of {len(plan)} rows recorded in {out}; "
+                    f"finish with `yak54sim sweep {args.file} --out {out} --resume`",
+                    file=sys.stderr,
+                )
+                return interrupted
+            wall = time.perf_counter() - t0
+            results = store.compact(out, plan)
+            say(
+                f"flew {stats.flown} rows in {wall:.1f} s "
+                f"({60.0 * stats.flown / wall if wall > 0 else 0:.1f} runs/min); "
+                + ", ".join(f"{v} {k}" for k, v in sorted(stats.by_status.items()))
+            )
+            mismatched = runner.retain(
+                sweep,
+                out,
+                plan,
+                results,
+                args.workers,
+                dask_address,
+                progress=None if not args.quiet else False,
+            )
+            for key in mismatched:
+                print(
+                    f"{prog}: warning: the second flight of {key} (for its log) did not "
+                    "reproduce its recorded metrics",
+                    file=sys.stderr,
+                )
+            results = store.compact(out, plan)
+            say(f"results: {out / store.RESULTS} and {out / store.RESULTS_CSV}")
+            if not args.no_report:
+                from yak54sim.sweep.report import write_report
+
+                md, html = write_report(out)
+                say(f"report: {md} and {html}")
+            return OK
+    except store.Busy as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return BUSY
+    except OSError as exc:
+        where = getattr(exc, "filename", None) or out
+        print(f"{prog}: error: cannot write {where}: {exc.strerror or exc}", file=sys.stderr)
+        return OUTPUT_ERROR
+    except KeyboardInterrupt:
+        return INTERRUPTED_SIGINT
+    except _Terminated:
+        return INTERRUPTED_SIGTERM
+    finally:
+        signal.signal(signal.SIGTERM, old_term)

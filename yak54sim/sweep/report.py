@@ -1,0 +1,276 @@
+"""``yak54sim sweep-report DIR``: the sweep's ``report.md`` and self-contained ``report.html``,
+regenerated from DIR/results.parquet, DIR/sweep.json and the kept logs (nothing is flown).
+
+Sections: headline (per metric, the variant with the lowest mean against the runner-up on the
+same draws), outcomes and rates, per-metric statistics, paired comparisons, the disagreement
+gallery (draws where one variant captures and another does not, with rerun commands),
+sensitivity to the drawn inputs, and the figures.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import pandas as pd
+
+from yak54sim.cli import subcommand_parser
+from yak54sim.exit_codes import BAD_INPUT, OK, OUTPUT_ERROR
+from yak54sim.sweep import stats
+from yak54sim.sweep.retention import rerun_command
+from yak54sim.sweep.store import META, RESULTS, read_meta, read_results
+
+PLOT_METRICS = ("steady_y_max_m", "steady_y_rms_m", "time_to_10m_s", "max_abs_phi_ref_deg")
+"""Metrics drawn in the figures (those present in the results)."""
+GALLERY_MAX = 30
+NOT_COMPARED = ("duration_s",)
+"""Metrics kept in the results but not compared (the same for every completed run)."""
+
+
+def _pairs(variants: list[str]) -> list[tuple[str, str]]:
+    return [(a, b) for i, a in enumerate(variants) for b in variants[i + 1 :]]
+
+
+def build_report(out: Path):
+    """The report of the sweep in ``out`` (an ``analysis.report.Report``)."""
+    from analysis.report import Report
+    from yak54sim.sweep import figures
+
+    meta = read_meta(out)
+    results = read_results(out)
+    variants = [v for v in meta["variants"] if v in set(results["variant"])]
+    metrics = [m for m in meta["metrics"] if m in results.columns and m not in NOT_COMPARED]
+    keys = list(meta["vary"])
+    plot_metrics = [m for m in PLOT_METRICS if m in metrics]
+    n_runs = results["run"].nunique()
+
+    rep = Report(f"Sweep {meta['name']}")
+    if meta.get("description"):
+        rep.paragraph(meta["description"] + ".")
+    rep.paragraph(
+        f"Sweep file `{meta['file']}`: {meta['runs']} draws "
+        f"({meta['sampler']} sampler, seed {meta['seed']}) x {len(meta['variants'])} variant(s) "
+        f"= {meta['rows']} rows; {len(results)} recorded ({n_runs} draws). Every variant flies "
+        "the same draws with the same turbulence and sensor noise. All metrics are lower-is-"
+        "better; intervals are 95 % (bootstrap for statistics, Wilson for rates). Regenerate "
+        f"with `yak54sim sweep-report {out}`."
+    )
+    if len(results) < meta["rows"]:
+        rep.paragraph(
+            f"**Incomplete**: {meta['rows'] - len(results)} rows of the plan are not recorded "
+            f"yet (`yak54sim sweep {meta['file']} --out {out} --resume`)."
+        )
+
+    heads = stats.headlines(results, metrics, variants)
+    if heads:
+        rep.heading("Headline")
+        rep.bullets([h.text() for h in heads])
+
+    rep.heading("Inputs")
+    rep.table(
+        ["key", "distribution", "values"],
+        [
+            [f"`{k}`", d["dist"], ", ".join(f"{a} = {b}" for a, b in d.items() if a != "dist")]
+            for k, d in meta["vary"].items()
+        ],
+    )
+
+    rep.heading("Outcomes and rates")
+    rows = []
+    for r in stats.rates(results, variants):
+        rows.append(
+            [
+                r.variant,
+                r.n,
+                ", ".join(f"{k} {v}" for k, v in sorted(r.by_status.items())),
+                r.failure.text(),
+                r.capture.text(),
+                r.saturation.text(),
+            ]
+        )
+    rep.table(
+        ["variant", "rows", "status", "failure rate", "capture rate", "aileron saturation rate"],
+        rows,
+        caption="Rates with Wilson 95 % intervals. Capture: completed and within 10 m of the "
+        "path to the end (`time_to_10m_s` defined). Saturation: any time at the aileron limit.",
+    )
+
+    rep.heading("Statistics per metric")
+    summaries = stats.metric_summaries(results, metrics, variants)
+    rep.table(
+        ["metric", "variant", "n", "mean [CI]", "std", "median [CI]", "p95 [CI]"],
+        [
+            [f"`{s.metric}`", s.variant, s.n, s.mean.text(), s.std, s.median.text(), s.p95.text()]
+            for s in summaries
+        ],
+        caption="n: runs where the metric is defined. Bootstrap (BCa) 95 % intervals.",
+    )
+
+    if len(variants) >= 2:
+        rep.heading("Paired comparisons (same draws)")
+        prow = []
+        for metric in metrics:
+            for a, b in _pairs(variants):
+                c = stats.paired(results, metric, a, b)
+                if c.n:
+                    prow.append(
+                        [
+                            f"`{metric}`",
+                            f"{a} - {b}",
+                            c.n,
+                            c.mean_diff.text(),
+                            c.median_diff,
+                            f"{c.a_better}/{c.n}",
+                            c.wilcoxon_p,
+                        ]
+                    )
+        rep.table(
+            [
+                "metric",
+                "difference",
+                "draws",
+                "mean diff [paired CI]",
+                "median diff",
+                "first lower",
+                "Wilcoxon p",
+            ],
+            prow,
+            caption="Differences per draw (first minus second variant) over the draws where "
+            "both have the metric; negative: the first is lower. Paired bootstrap 95 % CI.",
+        )
+        mrows = []
+        for a, b in _pairs(variants):
+            m = stats.mcnemar(results, a, b)
+            mrows.append([f"{a} vs {b}", m.n, m.only_a, m.only_b, m.p])
+        rep.table(
+            ["pair", "draws", "only first captures", "only second captures", "McNemar exact p"],
+            mrows,
+            caption="McNemar's exact test on capture success over the discordant draws.",
+        )
+
+        rep.heading("Disagreement gallery")
+        gallery = stats.disagreements(results, variants)
+        if gallery.empty:
+            rep.paragraph("No draw where one variant captures and another does not.")
+        else:
+            shown = gallery.head(GALLERY_MAX)
+            inputs = results.drop_duplicates("run").set_index("run")
+            rep.table(
+                [
+                    "run",
+                    *[f"`{k}`" for k in keys],
+                    "not captured",
+                    "how it ended",
+                    "captured",
+                    "rerun",
+                ],
+                [
+                    [
+                        int(g.run),
+                        *[inputs.at[g.run, k] for k in keys],
+                        g.failed,
+                        f"{g.status}: {g.reason}",
+                        g.succeeded,
+                        f"`{rerun_command(out, g.key)}`",
+                    ]
+                    for g in shown.itertuples()
+                ],
+                caption=f"{len(gallery)} (draw, variant) pairs where the variant did not capture "
+                "(or did not complete) and another did"
+                + (f", the first {GALLERY_MAX} shown" if len(gallery) > GALLERY_MAX else "")
+                + ". The rerun command flies that row alone and writes its run folder.",
+            )
+
+    numeric = [k for k in keys if pd.api.types.is_numeric_dtype(results[k])]
+    if numeric and len(results) >= 3:
+        rep.heading("Sensitivity to the drawn inputs")
+        sens = stats.sensitivity(results, metrics, numeric, variants, meta["sampler"] == "sobol")
+        header = ["metric", "variant", *[f"`{k}`" for k in numeric]]
+        by = {(s.metric, s.variant, s.key): s for s in sens}
+        rows = []
+        for metric in metrics:
+            for v in variants:
+                cells = []
+                for k in numeric:
+                    s = by.get((metric, v, k))
+                    if s is None or s.spearman != s.spearman:
+                        cells.append("-")
+                    else:
+                        cell = f"{s.spearman:+.2f}" + ("*" if s.p < 0.05 else "")
+                        if s.sobol_first == s.sobol_first:
+                            cell += f" (S1 {s.sobol_first:.2f})"
+                        cells.append(cell)
+                rows.append([f"`{metric}`", v, *cells])
+        rep.table(
+            header,
+            rows,
+            caption="Spearman rank correlation of the metric with each input (* p < 0.05)"
+            + (
+                "; S1: first-order Sobol index, given-data estimate over equal-count bins."
+                if meta["sampler"] == "sobol"
+                else "."
+            ),
+        )
+
+    rep.heading("Figures")
+    if plot_metrics and "wind.speed_mps" in results.columns:
+        rep.figure(
+            figures.metric_vs_input(results, plot_metrics, variants, "wind.speed_mps"),
+            "metric_vs_wind_speed",
+            "Metrics against the drawn wind speed, per variant.",
+        )
+    if plot_metrics and "wind.from_deg" in results.columns:
+        rep.figure(
+            figures.polar_direction(
+                results, plot_metrics[0], variants, float(meta["path_course_deg"])
+            ),
+            "polar_wind_direction",
+            f"`{plot_metrics[0]}` (radius) against the direction the wind comes from, relative "
+            f"to the course of the path's first leg ({meta['path_course_deg']:.0f} deg): 0 is a "
+            "headwind on that leg, 90 from its right.",
+        )
+    if plot_metrics:
+        rep.figure(
+            figures.ecdfs(results, plot_metrics, variants),
+            "ecdf",
+            "Empirical CDFs per variant (runs where the metric is defined).",
+        )
+    if results["log_kept"].any():
+        rep.figure(
+            figures.envelope(out, results, variants),
+            "envelope_y",
+            "True cross-track error y(t) across the kept logs of completed runs (random sample, "
+            "worst runs): min-max band and median, per variant.",
+        )
+    return rep
+
+
+def write_report(out: Path) -> tuple[Path, Path]:
+    """Write ``report.md``, ``figures/`` and ``report.html`` in ``out``."""
+    return build_report(out).write(out)
+
+
+def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep-report") -> int:
+    """``yak54sim sweep-report DIR``."""
+    ap = subcommand_parser(prog, __doc__.split("\n\n")[0].split(":", 1)[1].strip())
+    ap.add_argument("dir", type=Path, help="sweep folder (the --out of `yak54sim sweep`)")
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    args = ap.parse_args(argv)
+    for name in (META, RESULTS):
+        if not (args.dir / name).is_file():
+            print(
+                f"{prog}: error: {args.dir}: no {name} (not a flown sweep folder)", file=sys.stderr
+            )
+            return BAD_INPUT
+    try:
+        md, html = write_report(args.dir)
+    except OSError as exc:
+        print(
+            f"{prog}: error: cannot write {exc.filename or args.dir}: {exc.strerror}",
+            file=sys.stderr,
+        )
+        return OUTPUT_ERROR
+    if not args.quiet:
+        print(f"wrote {md} and {html}")
+    return OK

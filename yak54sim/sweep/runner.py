@@ -1,0 +1,215 @@
+"""Flying a sweep into its folder: plan first, rows recorded as they finish, resume, retention.
+
+:func:`prepare` checks the output folder and writes the plan; :func:`fly` flies the rows not yet
+recorded through :func:`yak54sim.sweep.pool.map_runs` and records each as it finishes;
+:func:`retain` flies again the runs whose logs ``keep_logs:`` asks for once the rows are in.
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from yak54sim.sweep import plan as plan_mod
+from yak54sim.sweep import retention, store
+from yak54sim.sweep.pool import map_runs
+from yak54sim.sweep.sweepfile import LoadedSweep
+
+
+class FolderError(ValueError):
+    """The output folder cannot take this sweep (bad input: exit 2)."""
+
+
+_OWN = (
+    store.PLAN,
+    store.RESULTS,
+    store.RESULTS_CSV,
+    store.META,
+    store.SWEEP_COPY,
+    store.PARTS,
+    store.LOGS,
+    "figures",
+    "report.md",
+    "report.html",
+)
+
+
+def is_sweep_folder(out: Path) -> bool:
+    return (out / store.META).is_file() or (out / store.PLAN).is_file()
+
+
+def meta_for(sweep: LoadedSweep, plan: pd.DataFrame) -> dict[str, Any]:
+    from yak54sim.run import versions
+
+    spec = sweep.spec
+    return {
+        "name": sweep.name,
+        "description": spec.description,
+        "file": str(sweep.path),
+        "runs": int(plan["run"].max()) + 1 if len(plan) else 0,
+        "rows": len(plan),
+        "seed": spec.seed,
+        "sampler": spec.sampler,
+        "vary": {k: d.model_dump(by_alias=True) for k, d in sorted(spec.vary.items())},
+        "variants": [label for label, _ in spec.variants()],
+        "compare_key": None if spec.compare is None else spec.compare.key() or "sets",
+        "metrics": store.metric_names(),
+        "keep_logs": spec.keep_logs.model_dump(),
+        "timeout_s": spec.timeout_s,
+        "path_course_deg": path_course_deg(sweep.base),
+        "fingerprint": plan_mod.fingerprint(plan),
+        "versions": versions(),
+    }
+
+
+def path_course_deg(scenario: Any) -> float:
+    """Course of the mission's first leg (deg), the reference of relative wind directions."""
+    import math
+
+    m = scenario.mission_spec
+    if m.kind == "waypoints" and len(m.waypoints.points_ne_m) >= 2:
+        (n0, e0), (n1, e1) = m.waypoints.points_ne_m[:2]
+        return math.degrees(math.atan2(e1 - e0, n1 - n0)) % 360.0
+    return float(scenario.initial.course_deg) % 360.0
+
+
+def prepare(
+    sweep: LoadedSweep, out: Path, resume: bool, force: bool
+) -> tuple[pd.DataFrame, set[str]]:
+    """Check ``out``, write ``sweep.yaml``, ``sweep.json`` and ``plan.parquet``; returns the plan
+    and the keys already recorded (empty unless ``resume``)."""
+    plan = plan_mod.build_plan(sweep)
+    meta = meta_for(sweep, plan)
+    if out.exists() and not out.is_dir():
+        raise FolderError(f"--out {out}: exists and is not a folder")
+    if out.is_dir() and any(p.name != store.LOCK for p in out.iterdir()):
+        if not is_sweep_folder(out):
+            raise FolderError(
+                f"--out {out}: exists and is not a sweep folder (nothing in it is touched); "
+                "choose another --out"
+            )
+        if resume:
+            old = store.read_meta(out) if (out / store.META).is_file() else {}
+            if old.get("fingerprint") != meta["fingerprint"]:
+                raise FolderError(
+                    f"--resume: {sweep.path} no longer gives the plan in {out} (the sweep file, "
+                    "its base scenario or the code changed); start over with --force or a new --out"
+                )
+            return plan, store.done_keys(out) & set(plan["key"])
+        if not force:
+            raise FolderError(
+                f"--out {out}: holds a sweep already; --resume finishes it, --force starts over"
+            )
+        for name in _OWN:
+            p = out / name
+            if p.is_dir():
+                shutil.rmtree(p)
+            elif p.exists():
+                p.unlink()
+    elif resume:
+        print(f"note: {out} holds no sweep yet; flying the whole plan", file=sys.stderr)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / store.PARTS).mkdir(exist_ok=True)
+    (out / store.LOGS).mkdir(exist_ok=True)
+    store.atomic_write_text(out / store.SWEEP_COPY, sweep.text)
+    store.write_plan(out, plan)
+    store.write_meta(out, meta)
+    return plan, store.done_keys(out) & set(plan["key"])
+
+
+@dataclass
+class FlyStats:
+    flown: int = 0
+    failed: int = 0
+    by_status: dict[str, int] = field(default_factory=dict)
+
+
+def fly(
+    sweep: LoadedSweep,
+    out: Path,
+    plan: pd.DataFrame,
+    done: set[str],
+    workers: int | None = None,
+    dask_address: str | None = None,
+    timeout_s: float | None = None,
+    progress: bool | None = None,
+) -> FlyStats:
+    """Fly the plan's rows not in ``done``; each row is recorded (``parts/<key>.json``) as it
+    finishes, after its log when it keeps one."""
+    spec = sweep.spec
+    keep = retention.upfront_keys(plan, spec.keep_logs, spec.seed)
+    todo = plan[~plan["key"].isin(done)]
+    by_key = plan.set_index("key")
+    stats = FlyStats()
+    outcomes = map_runs(
+        plan_mod.jobs(todo, keep),
+        workers=workers,
+        timeout_s=spec.timeout_s if timeout_s is None else timeout_s,
+        dask_address=dask_address,
+        progress=progress,
+        preload=tuple(spec.plugins),
+    )
+    try:
+        for outcome in outcomes:
+            if outcome.log is not None:
+                row = by_key.loc[outcome.key]
+                retention.write_log(out, outcome, row["scenario_yaml"], int(row["seed"]))
+            store.write_part(out, outcome)
+            stats.flown += 1
+            stats.failed += not outcome.ok
+            stats.by_status[outcome.status] = stats.by_status.get(outcome.status, 0) + 1
+    finally:
+        outcomes.close()
+    return stats
+
+
+def retain(
+    sweep: LoadedSweep,
+    out: Path,
+    plan: pd.DataFrame,
+    results: pd.DataFrame,
+    workers: int | None = None,
+    dask_address: str | None = None,
+    progress: bool | None = None,
+) -> list[str]:
+    """Fly again the failures and worst runs whose logs are kept; returns the keys whose second
+    flight did not reproduce the recorded metrics (empty: every rerun matched)."""
+    spec = sweep.spec
+    want = [
+        k
+        for k in retention.later_keys(results, spec.keep_logs)
+        if not (out / store.LOGS / k / "run.csv").is_file()
+    ]
+    if not want:
+        return []
+    rows = plan[plan["key"].isin(want)]
+    parts = store.read_parts(out)
+    by_key = plan.set_index("key")
+    mismatched = []
+    outcomes = map_runs(
+        plan_mod.jobs(rows, set(want)),
+        workers=workers,
+        timeout_s=spec.timeout_s,
+        dask_address=dask_address,
+        progress=progress,
+        preload=tuple(spec.plugins),
+    )
+    try:
+        for outcome in outcomes:
+            recorded = {
+                k: float("nan") if v is None else float(v)
+                for k, v in parts[outcome.key]["metrics"].items()
+            }
+            if outcome.log is None or not retention.same_metrics(outcome.metrics, recorded):
+                mismatched.append(outcome.key)
+            if outcome.log is not None:
+                row = by_key.loc[outcome.key]
+                retention.write_log(out, outcome, row["scenario_yaml"], int(row["seed"]))
+    finally:
+        outcomes.close()
+    return mismatched

@@ -1,0 +1,319 @@
+"""Sweep files (``scenarios/sweeps/*.yaml``): the schema, loading, and errors that name the file
+and the key before anything is flown.
+
+A sweep file names a base scenario (a path relative to the sweep file, or an inline mapping),
+optional fixed changes (``set:``), the keys to ``vary:`` with their distributions, a sampler, the
+number of ``runs``, a ``seed`` and what to ``compare:`` on the same draws (guidance laws, roll
+autopilots or named parameter sets). ``docs/sweeps.md`` is generated from this schema.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import (
+    AllowInfNan,
+    BaseModel,
+    ConfigDict,
+    Field,
+    Strict,
+    ValidationError,
+    model_validator,
+)
+
+from yak54sim.sweep.distributions import Distribution, Grid
+
+Float = Annotated[float, AllowInfNan(False)]
+Int = Annotated[int, Strict()]
+
+RESERVED_KEYS = ("name", "seed")
+"""Scenario keys the sweep sets itself (each row's name and noise seed)."""
+MAX_RUNS = 100_000
+
+
+class SweepError(ValueError):
+    """A sweep file that cannot be flown; ``errors`` holds ``(key, message)`` pairs."""
+
+    def __init__(self, source: str, errors: Sequence[tuple[str, str]]) -> None:
+        self.source = source
+        self.errors = list(errors)
+        super().__init__("\n".join(f"{source}: {key}: {msg}" for key, msg in self.errors))
+
+
+class _M(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+class KeepLogs(_M):
+    """Which runs keep their full 50 Hz log (``logs/<key>/run.csv``); the rest keep metrics."""
+
+    failures: bool = Field(True, description="every run that diverged or crashed")
+    worst: Int = Field(
+        0, ge=0, le=1000, description="the worst N runs of each compared variant by `metric`"
+    )
+    metric: str = Field(
+        "steady_y_max_m",
+        description="metric ranking `worst` (largest is worst; a missing value is worst)",
+    )
+    sample: Int = Field(
+        0,
+        ge=0,
+        le=10_000,
+        description="a random sample of N draws (every variant of each), for the y(t) envelope",
+    )
+
+
+class Compare(_M):
+    """What is flown on every draw: exactly one of the three forms."""
+
+    guidance_law: list[str] | None = Field(
+        None, alias="guidance.law", description="guidance laws (`guidance.law` values)"
+    )
+    roll_law: list[str] | None = Field(
+        None,
+        alias="autopilot.roll.law",
+        description="roll autopilots (`autopilot.roll.law` values)",
+    )
+    sets: dict[str, dict[str, Any]] | None = Field(
+        None, description="named parameter sets: label -> {scenario key: value}"
+    )
+
+    @model_validator(mode="after")
+    def _one(self) -> Compare:
+        given = [n for n in ("guidance_law", "roll_law", "sets") if getattr(self, n) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                f"give exactly one of guidance.law, autopilot.roll.law, sets (got {len(given)})"
+            )
+        items = self.labels()
+        if len(items) < 1:
+            raise ValueError("compare needs at least one entry")
+        if len(set(items)) != len(items):
+            raise ValueError(f"compare has duplicate entries: {items}")
+        return self
+
+    def key(self) -> str | None:
+        if self.guidance_law is not None:
+            return "guidance.law"
+        if self.roll_law is not None:
+            return "autopilot.roll.law"
+        return None
+
+    def labels(self) -> list[str]:
+        if self.guidance_law is not None:
+            return list(self.guidance_law)
+        if self.roll_law is not None:
+            return list(self.roll_law)
+        return list(self.sets or {})
+
+    def variants(self) -> list[tuple[str, dict[str, Any]]]:
+        """(label, scenario changes) of each compared variant, in file order."""
+        key = self.key()
+        if key is not None:
+            return [(label, {key: label}) for label in self.labels()]
+        return [(label, dict(changes)) for label, changes in (self.sets or {}).items()]
+
+
+class SweepFile(_M):
+    """A Monte Carlo sweep over one base scenario."""
+
+    name: str = Field(
+        "", pattern=r"^[A-Za-z0-9_.\-]*$", description="sweep name (default: the file's stem)"
+    )
+    description: str = Field("", description="free text")
+    base: str | dict[str, Any] = Field(
+        description="the base scenario: a path (relative to this file) or an inline mapping"
+    )
+    set: dict[str, Any] = Field(
+        default_factory=dict,
+        description="fixed changes to the base, `scenario key: value` (e.g. `duration_s: 60`)",
+    )
+    runs: Int = Field(ge=1, le=MAX_RUNS, description="draws (per grid cell when a key is `grid`)")
+    seed: Int = Field(ge=0, le=2**32 - 1, description="the sweep's seed")
+    sampler: Literal["random", "lhs", "sobol"] = Field(
+        "random", description="how the uniforms are drawn (see Samplers)"
+    )
+    vary: dict[str, Distribution] = Field(
+        default_factory=dict, description="`scenario key: distribution` (see Distributions)"
+    )
+    compare: Compare | None = Field(
+        None, description="variants flown on the same draws (default: the base only)"
+    )
+    timeout_s: Float = Field(
+        600.0, gt=0, description="wall-clock limit of one run (s); a run past it is stopped"
+    )
+    keep_logs: KeepLogs = Field(default_factory=KeepLogs, description="log retention")
+    plugins: list[str] = Field(
+        default_factory=list,
+        description="modules imported first by the planner and every worker (user laws)",
+    )
+
+    def grid_keys(self) -> list[str]:
+        return sorted(k for k, d in self.vary.items() if isinstance(d, Grid))
+
+    def drawn_keys(self) -> list[str]:
+        return sorted(k for k, d in self.vary.items() if not isinstance(d, Grid))
+
+    def variants(self) -> list[tuple[str, dict[str, Any]]]:
+        return [("base", {})] if self.compare is None else self.compare.variants()
+
+
+@dataclass(frozen=True)
+class LoadedSweep:
+    """A validated sweep file and its base scenario (with ``set:`` applied)."""
+
+    spec: SweepFile
+    path: Path
+    base: Any
+    """sim.scenario.Scenario: the base with ``set:`` applied."""
+    text: str
+    """The sweep file's text as given."""
+
+    @property
+    def name(self) -> str:
+        return self.spec.name or self.path.stem
+
+
+def _loc(loc: Sequence[Any]) -> str:
+    parts: list[str] = []
+    for p in loc:
+        if isinstance(p, int):
+            parts.append(f"[{p}]")
+        elif p in ("uniform", "normal", "truncnormal", "vonmises", "weibull", "choice", "grid"):
+            continue  # the discriminator's tag in pydantic's location
+        else:
+            parts.append(("." if parts else "") + str(p))
+    return "".join(parts)
+
+
+def _pydantic_errors(exc: ValidationError) -> list[tuple[str, str]]:
+    out = []
+    for err in exc.errors():
+        key = _loc(err["loc"]) or "(top level)"
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+        elif err["type"] == "missing":
+            msg = "required key is missing"
+        elif err["type"] == "union_tag_invalid":
+            msg = (
+                f"unknown distribution {err.get('input', {}).get('dist')!r}; use one of uniform, "
+                "normal, truncnormal, vonmises, weibull, choice, grid"
+            )
+        elif err["type"] == "union_tag_not_found":
+            msg = "needs `dist:` (uniform, normal, truncnormal, vonmises, weibull, choice, grid)"
+        out.append((key, msg))
+    return out
+
+
+def _scenario_msg(exc: Exception) -> str:
+    errors = getattr(exc, "errors", None)
+    if errors:
+        return "; ".join(msg for _, msg in errors)
+    return str(exc)
+
+
+def load_sweep(path: str | Path) -> LoadedSweep:
+    """Read and check a sweep file; :class:`SweepError` names the file and key of each problem.
+
+    Checks, before anything is flown: the schema (unknown keys, distribution parameters), the
+    base scenario, the plugins, every ``set:`` and ``vary:`` key against the base scenario (the
+    key must exist and take the distribution's values), every ``compare:`` entry (a law or
+    parameter set that does not exist), and the retention metric.
+    """
+    from sim.metrics import Metrics
+    from sim.scenario import ScenarioError, load_scenario, perturb, scenario_from_dict
+
+    source = str(path)
+    p = Path(path)
+    if not p.is_file():
+        raise SweepError(
+            source, [("(file)", "no such sweep file" if not p.exists() else "not a file")]
+        )
+    try:
+        text = p.read_text(encoding="utf-8")
+        data = yaml.safe_load(text)
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SweepError(source, [("(file)", f"cannot read: {exc}")]) from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+        raise SweepError(
+            source, [("(file)", f"YAML syntax error at {where}{getattr(exc, 'problem', exc)}")]
+        ) from None
+    if not isinstance(data, Mapping):
+        raise SweepError(source, [("(file)", "a sweep file is a mapping of keys")])
+    try:
+        spec = SweepFile.model_validate(dict(data))
+    except ValidationError as exc:
+        raise SweepError(source, _pydantic_errors(exc)) from None
+
+    errors: list[tuple[str, str]] = []
+    for i, module in enumerate(spec.plugins):
+        try:
+            importlib.import_module(module)
+        except Exception as exc:
+            errors.append((f"plugins[{i}]", f"cannot import {module!r}: {exc}"))
+    if errors:
+        raise SweepError(source, errors)
+
+    try:
+        if isinstance(spec.base, str):
+            base_path = Path(spec.base)
+            if not base_path.is_absolute():
+                base_path = p.parent / base_path
+            base = load_scenario(base_path)
+        else:
+            base = scenario_from_dict(spec.base, f"{source}: base")
+    except ScenarioError as exc:
+        raise SweepError(source, [("base", _scenario_msg(exc))]) from None
+
+    for key in spec.set:
+        if key in RESERVED_KEYS:
+            errors.append((f"set.{key}", "set by the sweep for each run; it cannot be set"))
+    if not errors and spec.set:
+        try:
+            base = perturb(base, spec.set)
+        except ScenarioError as exc:
+            errors.append(("set", _scenario_msg(exc)))
+
+    for key, dist in spec.vary.items():
+        if key in RESERVED_KEYS:
+            errors.append((f"vary.{key}", "set by the sweep for each run; it cannot be varied"))
+            continue
+        try:
+            perturb(base, {key: dist.example()})
+        except ScenarioError as exc:
+            errors.append((f"vary.{key}", _scenario_msg(exc)))
+    if spec.sampler == "sobol" and spec.drawn_keys() and spec.runs & (spec.runs - 1):
+        errors.append(("runs", f"runs = {spec.runs}: the sobol sampler needs a power of two"))
+
+    if spec.compare is not None:
+        where = spec.compare.key() or "sets"
+        for label, changes in spec.compare.variants():
+            bad = [k for k in changes if k in RESERVED_KEYS]
+            if bad:
+                errors.append((f"compare.{where}.{label}", f"{bad[0]} is set by the sweep"))
+                continue
+            try:
+                perturb(base, changes)
+            except ScenarioError as exc:
+                errors.append((f"compare.{where}: {label}", _scenario_msg(exc)))
+
+    metric_names = [f.name for f in dataclasses.fields(Metrics)]
+    if spec.keep_logs.metric not in metric_names:
+        errors.append(
+            (
+                "keep_logs.metric",
+                f"unknown metric {spec.keep_logs.metric!r}; known: {', '.join(metric_names)}",
+            )
+        )
+    if errors:
+        raise SweepError(source, errors)
+    return LoadedSweep(spec=spec, path=p, base=base, text=text)
