@@ -81,12 +81,20 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep") -> int
     from yak54sim.sweep import runner, store
     from yak54sim.sweep.sweepfile import SweepError, load_sweep
 
+    from yak54sim.sweep.plan import build_plan
+
     try:
         sweep = load_sweep(args.file)
+        plan = build_plan(sweep)
     except SweepError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return BAD_INPUT
     out = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
+    try:
+        runner.check_folder(out, resume=args.resume, force=args.force)
+    except runner.FolderError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return BAD_INPUT
     dask_address = args.dask or os.environ.get("YAK54SIM_DASK_ADDRESS") or None
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a))
 
@@ -94,7 +102,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep") -> int
     try:
         with store.locked(out):
             try:
-                plan, done = runner.prepare(sweep, out, resume=args.resume, force=args.force)
+                done = runner.prepare(sweep, out, plan, resume=args.resume, force=args.force)
             except (runner.FolderError, SweepError) as exc:
                 print(f"{prog}: error: {exc}", file=sys.stderr)
                 return BAD_INPUT

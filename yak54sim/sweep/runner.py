@@ -78,13 +78,8 @@ def path_course_deg(scenario: Any) -> float:
     return float(scenario.initial.course_deg) % 360.0
 
 
-def prepare(
-    sweep: LoadedSweep, out: Path, resume: bool, force: bool
-) -> tuple[pd.DataFrame, set[str]]:
-    """Check ``out``, write ``sweep.yaml``, ``sweep.json`` and ``plan.parquet``; returns the plan
-    and the keys already recorded (empty unless ``resume``)."""
-    plan = plan_mod.build_plan(sweep)
-    meta = meta_for(sweep, plan)
+def check_folder(out: Path, resume: bool, force: bool) -> None:
+    """Refuse an ``out`` that cannot take the sweep (before anything is written there)."""
     if out.exists() and not out.is_dir():
         raise FolderError(f"--out {out}: exists and is not a folder")
     if out.is_dir() and any(p.name != store.LOCK for p in out.iterdir()):
@@ -93,6 +88,20 @@ def prepare(
                 f"--out {out}: exists and is not a sweep folder (nothing in it is touched); "
                 "choose another --out"
             )
+        if not (resume or force):
+            raise FolderError(
+                f"--out {out}: holds a sweep already; --resume finishes it, --force starts over"
+            )
+
+
+def prepare(
+    sweep: LoadedSweep, out: Path, plan: pd.DataFrame, resume: bool, force: bool
+) -> set[str]:
+    """Check ``out``, write ``sweep.yaml``, ``sweep.json`` and ``plan.parquet`` (unless resuming
+    the same plan); returns the keys already recorded (empty unless ``resume``)."""
+    meta = meta_for(sweep, plan)
+    check_folder(out, resume, force)
+    if out.is_dir() and is_sweep_folder(out):
         if resume:
             old = store.read_meta(out) if (out / store.META).is_file() else {}
             if old.get("fingerprint") != meta["fingerprint"]:
@@ -100,11 +109,7 @@ def prepare(
                     f"--resume: {sweep.path} no longer gives the plan in {out} (the sweep file, "
                     "its base scenario or the code changed); start over with --force or a new --out"
                 )
-            return plan, store.done_keys(out) & set(plan["key"])
-        if not force:
-            raise FolderError(
-                f"--out {out}: holds a sweep already; --resume finishes it, --force starts over"
-            )
+            return store.done_keys(out) & set(plan["key"])
         for name in _OWN:
             p = out / name
             if p.is_dir():
@@ -119,7 +124,7 @@ def prepare(
     store.atomic_write_text(out / store.SWEEP_COPY, sweep.text)
     store.write_plan(out, plan)
     store.write_meta(out, meta)
-    return plan, store.done_keys(out) & set(plan["key"])
+    return set()
 
 
 @dataclass
