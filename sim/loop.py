@@ -106,11 +106,13 @@ def run(
     seed: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     duration_s: float | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> RunResult:
     """Fly ``scenario`` with ``seed`` (default: the scenario's) and return log and metrics.
 
     ``duration_s`` shortens the run (CI smoke runs). ``progress(k, n)`` is called every second
-    of simulated time.
+    of simulated time. ``stop()`` is asked once per loop step; when it returns True the run ends
+    there with status ``interrupted`` and the log flown so far.
     """
     from sim.plant import InitialConditions, Plant  # jsbsim only where the plant is needed
 
@@ -191,6 +193,9 @@ def run(
         for k in range(n_steps):
             step = k * n_ctrl
             t = k * dt_ctrl
+            if stop is not None and stop():
+                status, reason = "interrupted", f"interrupted at t = {t:.2f} s"
+                break
             truth = plant.state()
             _check_truth(truth, t, stall_timer, dt_ctrl, stall_v, alpha_stall)
             sample_sensors(step, truth)

@@ -1,42 +1,166 @@
-"""Guidance metrics computed from a run log (simulated or flight, same columns).
+"""Summary figures of a run log (simulated or flight, same columns), and their definitions.
 
-Metrics read the log only. Cross-track figures use ``y_m``, the error the flight computer saw
-(as the thesis's flight figures do); ``truth=True`` uses ``true_y_m`` instead.
+Metrics read the log only. Every figure is defined once, in the metadata of its
+:class:`Metrics` field (unit, definition, time window, and whether it is computed on the true
+state or on what the flight computer measured); ``docs/summary-format.md`` is generated from
+that metadata (:func:`metric_rows`).
+
+Truth or measurement: a simulated log carries the true state (``true_*`` columns), a flight log
+does not. Cross-track figures use the true cross-track error ``true_y_m`` when the log has it and
+the measured ``y_m`` (the GPS-based error the law saw) otherwise; :attr:`Metrics.source` says
+which, and the ``*_measured_*`` figures always use ``y_m``. The GPS error sits at 4 Hz with
+latency and drift on top of the truth, so the two differ by metres (at 38 m/s the steady offset
+is 9.3-9.7 m and the measured "time to 10 m" jumps between 24 s and 70 s for one flight).
+
+Capture that does not depend on the steady offset: the integrator-free sliding-mode laws keep a
+steady offset of 5-10 m (the side force Cy0 balanced by a bank), so "stays within 10 m" is a
+coin toss near 10 m. :attr:`Metrics.capture_time_s` is the first time the error comes within
+``CAPTURE_BAND_M`` of its own steady value ``y_steady_m`` (the median over the last third of the
+log), and the steady figures are taken from then on.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, field, fields
+from typing import Any
 
 import numpy as np
 import pandas as pd
+
+THRESHOLD_M = 10.0
+"""Cross-track band of ``time_to_10m_s`` (m)."""
+CAPTURE_BAND_M = 5.0
+"""Band around the steady offset that counts as captured (m)."""
+STEADY_FRACTION = 1.0 / 3.0
+"""The steady offset is the median of y over this last fraction of the log."""
+SETTLE_S = 10.0
+"""Altitude and airspeed excursions are taken after this initial time (s)."""
+
+
+def _m(unit: str, definition: str, window: str, source: str) -> dict[str, str]:
+    return {"unit": unit, "definition": definition, "window": window, "source": source}
+
+
+_Y = "true state when the log has it (`true_y_m`), else measured (`y_m`); see `source`"
 
 
 @dataclass(frozen=True)
 class Metrics:
     """Summary figures of one run. Degrees only here, at the reporting boundary."""
 
-    duration_s: float
-    time_to_10m_s: float
-    """First time after which |y| stays below 10 m to the end (NaN if it never does)."""
-    steady_y_rms_m: float
-    """RMS of y from ``time_to_10m_s`` to the end (NaN if never settled)."""
-    steady_y_max_m: float
-    max_abs_phi_ref_deg: float
-    max_abs_phi_deg: float
-    max_abs_delta_a_deg: float
-    delta_a_saturated_s: float
-    altitude_excursion_m: float
-    """max |altitude - altitude reference| after the first ``settle_s`` seconds."""
-    airspeed_excursion_mps: float
-    """max |airspeed - airspeed reference| after the first ``settle_s`` seconds."""
+    duration_s: float = field(
+        metadata=_m("s", "time covered by the log (rows x step)", "whole log", "-")
+    )
+    source: str = field(
+        metadata=_m(
+            "-",
+            "`truth` when the cross-track figures use the true state, `measured` when only "
+            "the flight computer's `y_m` is in the log (a flight log)",
+            "-",
+            "-",
+        )
+    )
+    time_to_10m_s: float = field(
+        metadata=_m(
+            "s",
+            "first time after which |y| < 10 m holds to the end of the log; NaN (null) when "
+            "|y| is 10 m or more at the end, or the run did not complete",
+            "whole log",
+            _Y,
+        )
+    )
+    time_to_10m_measured_s: float = field(
+        metadata=_m(
+            "s",
+            "the same on the measured cross-track error `y_m` (4 Hz GPS, latency, drift)",
+            "whole log",
+            "measured",
+        )
+    )
+    y_steady_m: float = field(
+        metadata=_m(
+            "m",
+            "steady offset: median of the signed y (positive right of the path)",
+            "last third of the log",
+            _Y,
+        )
+    )
+    capture_time_s: float = field(
+        metadata=_m(
+            "s",
+            "first time |y - y_steady_m| <= 5 m (capture independent of the steady offset); "
+            "NaN when never, or the run did not complete",
+            "whole log",
+            _Y,
+        )
+    )
+    steady_y_rms_m: float = field(
+        metadata=_m("m", "RMS of y", "from capture_time_s to the end", _Y)
+    )
+    steady_y_max_m: float = field(
+        metadata=_m("m", "largest |y|", "from capture_time_s to the end", _Y)
+    )
+    steady_y_rms_measured_m: float = field(
+        metadata=_m("m", "RMS of the measured `y_m`", "from capture_time_s to the end", "measured")
+    )
+    max_abs_phi_ref_deg: float = field(
+        metadata=_m("deg", "largest |phi_ref| the guidance law commanded", "whole log", "measured")
+    )
+    max_abs_phi_deg: float = field(
+        metadata=_m(
+            "deg",
+            "largest |bank angle| (true roll when the log has it, else the AHRS roll)",
+            "whole log",
+            "true state when available, else measured",
+        )
+    )
+    max_abs_delta_a_deg: float = field(
+        metadata=_m("deg", "largest |aileron command|", "whole log", "measured")
+    )
+    delta_a_saturated_s: float = field(
+        metadata=_m(
+            "s", "time the roll autopilot's output spent at its limit", "whole log", "measured"
+        )
+    )
+    altitude_excursion_m: float = field(
+        metadata=_m(
+            "m",
+            "largest |altitude - altitude reference| (true altitude, else barometric)",
+            "after the first 10 s",
+            "true state when available, else measured",
+        )
+    )
+    airspeed_excursion_mps: float = field(
+        metadata=_m(
+            "m/s",
+            "largest |airspeed - airspeed reference| (true airspeed, else pitot)",
+            "after the first 10 s",
+            "true state when available, else measured",
+        )
+    )
 
-    def as_dict(self) -> dict[str, float]:
+    def as_dict(self) -> dict[str, Any]:
+        """Field -> value, NaN as None (JSON null)."""
         return {
-            k: (None if isinstance(v, float) and math.isnan(v) else v)
-            for k, v in asdict(self).items()
+            f.name: (None if isinstance(v, float) and math.isnan(v) else v)
+            for f in fields(self)
+            for v in (getattr(self, f.name),)
         }
+
+
+def metric_rows() -> list[tuple[str, str, str, str, str]]:
+    """(name, unit, definition, window, source) of every :class:`Metrics` field, for docs."""
+    return [
+        (
+            f.name,
+            f.metadata["unit"],
+            f.metadata["definition"],
+            f.metadata["window"],
+            f.metadata["source"],
+        )
+        for f in fields(Metrics)
+    ]
 
 
 def time_to_stay_within(t: np.ndarray, err: np.ndarray, threshold: float) -> float:
@@ -50,6 +174,12 @@ def time_to_stay_within(t: np.ndarray, err: np.ndarray, threshold: float) -> flo
     if last == len(t) - 1:
         return math.nan
     return float(t[last + 1])
+
+
+def first_within(t: np.ndarray, err: np.ndarray, band: float) -> float:
+    """First time |err| <= band (NaN if never)."""
+    inside = np.flatnonzero(np.abs(err) <= band)
+    return float(t[inside[0]]) if inside.size else math.nan
 
 
 def settle_time_s(
@@ -80,44 +210,115 @@ def overshoot_m(y: np.ndarray) -> float:
     return max(0.0, float(np.max(-side * y[k:])))
 
 
+def has_truth(df: pd.DataFrame, column: str = "true_y_m") -> bool:
+    """True when the log carries the true state in ``column`` (a simulated log)."""
+    return column in df.columns and bool(df[column].notna().any())
+
+
+def _maxabs(values: np.ndarray) -> float:
+    values = values[np.isfinite(values)]
+    return float(np.max(np.abs(values))) if values.size else math.nan
+
+
 def compute(
     df: pd.DataFrame,
-    threshold_m: float = 10.0,
-    settle_s: float = 10.0,
-    truth: bool = False,
+    threshold_m: float = THRESHOLD_M,
+    settle_s: float = SETTLE_S,
     completed: bool = True,
 ) -> Metrics:
-    """Metrics of a run log; see :class:`Metrics`.
+    """Metrics of a run log; see :class:`Metrics` for each definition.
 
-    ``completed=False`` (a run that diverged or crashed): the record ends early, so "stays
-    within 10 m to the end" and the steady figures do not exist and are NaN.
+    ``completed=False`` (a run that diverged, crashed or was interrupted): the record ends
+    early, so "stays within 10 m to the end", the capture and the steady figures do not exist
+    and are NaN.
     """
-    t = df["t_s"].to_numpy()
-    y = df["true_y_m" if truth else "y_m"].to_numpy()
-    t10 = time_to_stay_within(t, y, threshold_m) if completed else math.nan
-    if math.isnan(t10):
-        rms = ymax = math.nan
-    else:
-        ys = y[t >= t10]
-        rms = float(np.sqrt(np.mean(ys**2)))
-        ymax = float(np.max(np.abs(ys)))
-    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
-    late = df[df["t_s"] >= settle_s]
-    alt_col = "true_alt_m" if df["true_alt_m"].notna().any() else "baro_alt_m"
-    v_col = "true_airspeed_mps" if df["true_airspeed_mps"].notna().any() else "pitot_airspeed_mps"
+    t = df["t_s"].to_numpy(dtype=float)
+    truth = has_truth(df)
+    y = df["true_y_m" if truth else "y_m"].to_numpy(dtype=float)
+    y_meas = df["y_m"].to_numpy(dtype=float)
+    n = len(t)
+    dt = float(np.median(np.diff(t))) if n > 1 else 0.0
+    nan = math.nan
 
-    def _maxabs(series: pd.Series) -> float:
-        return float(np.nanmax(np.abs(series.to_numpy()))) if len(series) else math.nan
+    t10 = time_to_stay_within(t, y, threshold_m) if completed else nan
+    t10_meas = time_to_stay_within(t, y_meas, threshold_m) if completed else nan
+    y_steady = float(np.median(y[int(n * (1.0 - STEADY_FRACTION)) :])) if n else nan
+    capture = first_within(t, y - y_steady, CAPTURE_BAND_M) if completed and n else nan
+    if math.isnan(capture):
+        rms = ymax = rms_meas = nan
+    else:
+        after = t >= capture
+        rms = float(np.sqrt(np.mean(y[after] ** 2)))
+        ymax = float(np.max(np.abs(y[after])))
+        rms_meas = float(np.sqrt(np.mean(y_meas[after] ** 2)))
+
+    late = t >= settle_s
+    alt_col = "true_alt_m" if has_truth(df, "true_alt_m") else "baro_alt_m"
+    v_col = "true_airspeed_mps" if has_truth(df, "true_airspeed_mps") else "pitot_airspeed_mps"
+    phi_col = "true_phi_rad" if has_truth(df, "true_phi_rad") else "ahrs_phi_rad"
+
+    def col(name: str) -> np.ndarray:
+        return df[name].to_numpy(dtype=float)
 
     return Metrics(
-        duration_s=round(float(t[-1] - t[0] + dt), 9) if len(t) else 0.0,
+        duration_s=round(float(t[-1] - t[0] + dt), 9) if n else 0.0,
+        source="truth" if truth else "measured",
         time_to_10m_s=t10,
+        time_to_10m_measured_s=t10_meas,
+        y_steady_m=y_steady,
+        capture_time_s=capture,
         steady_y_rms_m=rms,
         steady_y_max_m=ymax,
-        max_abs_phi_ref_deg=math.degrees(_maxabs(df["phi_ref_rad"])),
-        max_abs_phi_deg=math.degrees(_maxabs(df["true_phi_rad"] if truth else df["ahrs_phi_rad"])),
-        max_abs_delta_a_deg=math.degrees(_maxabs(df["delta_a_cmd_rad"])),
-        delta_a_saturated_s=float(df["delta_a_saturated"].sum() * dt),
-        altitude_excursion_m=_maxabs(late[alt_col] - late["alt_ref_m"]),
-        airspeed_excursion_mps=_maxabs(late[v_col] - late["airspeed_ref_mps"]),
+        steady_y_rms_measured_m=rms_meas,
+        max_abs_phi_ref_deg=math.degrees(_maxabs(col("phi_ref_rad"))),
+        max_abs_phi_deg=math.degrees(_maxabs(col(phi_col))),
+        max_abs_delta_a_deg=math.degrees(_maxabs(col("delta_a_cmd_rad"))),
+        delta_a_saturated_s=float(np.nansum(col("delta_a_saturated")) * dt),
+        altitude_excursion_m=_maxabs((col(alt_col) - col("alt_ref_m"))[late]),
+        airspeed_excursion_mps=_maxabs((col(v_col) - col("airspeed_ref_mps"))[late]),
     )
+
+
+def explain(df: pd.DataFrame, m: Metrics, status: str = "completed") -> list[str]:
+    """Sentences that say what happened where a figure is missing (NaN), for ``summary.json``.
+
+    A missing figure is never left as a bare n/a: the reason (the run ended early, the error was
+    still above the band at the end, ...) and the figures that describe the flight instead.
+    """
+    notes: list[str] = []
+    if status != "completed":
+        notes.append(
+            f"the run ended early ({status}): time_to_10m_s, capture_time_s and the steady "
+            "figures need a completed run"
+        )
+        return notes
+    t = df["t_s"].to_numpy(dtype=float)
+    y = df["true_y_m" if m.source == "truth" else "y_m"].to_numpy(dtype=float)
+    if math.isnan(m.time_to_10m_s) and len(t):
+        outside = np.flatnonzero(~(np.abs(y) < THRESHOLD_M))
+        last = outside[-1]
+        peak = (
+            float(np.max(np.abs(y[t >= m.capture_time_s])))
+            if not math.isnan(m.capture_time_s)
+            else float(np.max(np.abs(y)))
+        )
+        notes.append(
+            f"time_to_10m_s: |y| was still {abs(y[last]):.1f} m at t = {t[last]:.2f} s (the "
+            f"last time it was 10 m or more); the largest |y| after capture is {peak:.1f} m "
+            f"about a steady offset of {m.y_steady_m:+.1f} m"
+        )
+    if math.isnan(m.capture_time_s) and len(t):
+        notes.append(
+            f"capture_time_s: |y - y_steady| never came within {CAPTURE_BAND_M:g} m "
+            f"(closest {float(np.min(np.abs(y - m.y_steady_m))):.1f} m)"
+        )
+    if (
+        m.source == "truth"
+        and not math.isnan(m.time_to_10m_s)
+        and math.isnan(m.time_to_10m_measured_s)
+    ):
+        notes.append(
+            "time_to_10m_measured_s: the measured y_m (GPS) ends outside 10 m although the true "
+            "error does not: the GPS error is on top of a steady offset close to 10 m"
+        )
+    return notes

@@ -74,7 +74,7 @@ def test_sensor_rates_visible_in_log(tmp_path):
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "yak54sim.run", *args],
+        [sys.executable, "-m", "yak54sim", "run", *args],
         capture_output=True,
         text=True,
         cwd=ROOT,
@@ -220,7 +220,10 @@ def test_crash_in_flight_keeps_the_log_and_says_where(tmp_path, monkeypatch):
     out = tmp_path / "crash"
     (out).mkdir()
     (out / "ground_track.png").write_bytes(b"stale")
-    code = main([str(LOITER), "--duration", "10", "--no-plots", "--out", str(out), "--quiet"])
+    (out / "summary.json").write_text("{}")  # an earlier run folder, replaced with --force
+    code = main(
+        [str(LOITER), "--duration", "10", "--no-plots", "--out", str(out), "--quiet", "--force"]
+    )
     assert code == 1
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "crashed" and "KeyError" in summary["reason"]

@@ -28,6 +28,7 @@ def _log(n: int = 500, dt: float = 0.02) -> pd.DataFrame:
         row[NAMES.index("step")] = k
         row[NAMES.index("t_s")] = k * dt
         row[NAMES.index("y_m")] = 100.0 * math.exp(-k * dt / 2.0)
+        row[NAMES.index("true_y_m")] = 100.0 * math.exp(-k * dt / 2.0)
         row[NAMES.index("phi_ref_rad")] = math.radians(30.0) if k == 10 else 0.0
         row[NAMES.index("delta_a_cmd_rad")] = math.radians(5.0) if k < 5 else 0.0
         row[NAMES.index("delta_a_saturated")] = 1 if k < 5 else 0
@@ -44,7 +45,8 @@ def test_metrics_on_synthetic_log():
     m = compute(df, settle_s=5.0)  # the altitude bump at t = 8 s is after settle_s
     # y = 100 exp(-t/2) < 10 m once t > 2 ln 10 = 4.605 s -> first sample at 4.62 s
     assert m.time_to_10m_s == pytest.approx(4.62, abs=1e-9)
-    assert m.steady_y_max_m == pytest.approx(100 * math.exp(-4.62 / 2), rel=1e-9)
+    # steady figures start at the capture, where y first comes within 5 m of its steady value
+    assert m.steady_y_max_m == pytest.approx(m.y_steady_m + 5.0, abs=0.05)
     assert m.max_abs_phi_ref_deg == pytest.approx(30.0)
     assert m.max_abs_delta_a_deg == pytest.approx(5.0)
     assert m.delta_a_saturated_s == pytest.approx(5 * 0.02)

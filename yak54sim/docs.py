@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 PAGES: dict[str, str] = {
     "docs/scenarios.md": "sim.scenario:schema_markdown",
     "docs/log-format.md": "sim.log:markdown_doc",
+    "docs/summary-format.md": "yak54sim.run:summary_markdown",
 }
 """Generated page -> ``module:function`` returning its text."""
 

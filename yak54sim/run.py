@@ -1,12 +1,14 @@
-"""``yak54sim run FILE [--out DIR] [--set KEY=VALUE ...] [--no-plots] [--quiet]``, also
-installed as ``run-scenario FILE ...``: fly one scenario and write its run folder.
+"""``yak54sim run FILE [--out DIR] [--force] [--set KEY=VALUE ...] [--seed N] [--duration S]
+[--no-plots] [--quiet] [--json]``, also installed as ``run-scenario FILE ...``: fly one scenario
+and write its run folder.
 
-Exit codes: 0 the run completed; 2 bad input (nothing is written); 1 the run diverged or crashed
-(the reason is in ``summary.json``; the log of every step flown is kept, except for a crash
-before the first step).
-
-The run folder receives ``run.csv``, ``scenario.yaml`` (the resolved scenario), the PNG figures
-and, last, ``summary.json``; a folder without ``summary.json`` is not a finished run.
+The run folder (default ``<output.dir>/<name>``) receives ``run.csv`` (one row per loop step),
+``scenario.yaml`` (the resolved scenario: ``run-scenario scenario.yaml`` reruns it), the PNG
+figures and, last, ``summary.json`` (fields: docs/summary-format.md). It is written into a
+temporary sibling folder and renamed into place when complete (yak54sim/runfolder.py): an
+existing run folder is kept unless ``--force`` is given; a folder that is not a run folder is
+never replaced. SIGINT (Ctrl-C) or SIGTERM stops the flight at the next loop step and writes
+what was flown, marked ``interrupted``; a second signal abandons the run and writes nothing.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import argparse
 import json
 import math
 import platform
+import signal
 import sys
 import time
 import traceback
@@ -24,10 +27,39 @@ from pathlib import Path
 from typing import Any
 
 from sim.scenario import ScenarioError, load_scenario
+from yak54sim import exit_codes
 from yak54sim.cli import subcommand_parser
+from yak54sim.runfolder import RunFolder, RunFolderError, check_name
+
+SUMMARY_FIELDS: tuple[tuple[str, str, str], ...] = (
+    ("scenario", "-", "the scenario's `name`"),
+    ("file", "-", "the scenario file as given on the command line"),
+    ("seed", "-", "seed of the run's random generator (rerun: `--seed`)"),
+    (
+        "status",
+        "-",
+        "`completed` (flew its whole duration), `diverged` (left the envelope: ground impact, "
+        "stall, loss of control, a non-finite state), `crashed` (an exception in the chain), "
+        "`interrupted` (SIGINT/SIGTERM)",
+    ),
+    ("reason", "-", "why the run ended, with the simulated time"),
+    ("signal", "-", "`SIGINT` or `SIGTERM` when a signal stopped the run (absent otherwise)"),
+    ("metrics", "-", "the summary figures, one per row of the table below (null: not defined)"),
+    ("notes", "-", "sentences saying what happened where a metric is null"),
+    ("warnings", "-", "warnings about the scenario (e.g. a turn that needs more than phi_max)"),
+    ("trim", "SI", "the initial trim: airspeed, alpha, theta, surface commands, throttle, rpm"),
+    ("simulated_s", "s", "simulated time in the log"),
+    ("wall_s", "s", "wall-clock time of the flight (not of the writing)"),
+    ("real_time_factor", "-", "simulated_s / wall_s"),
+    ("files", "-", "the files of the run folder besides summary.json"),
+    ("versions", "-", "python, yak54sim, jsbsim, numpy, pandas versions"),
+    ("traceback", "-", "only for a crash before the first step: the Python traceback"),
+)
+"""Every top-level field of ``summary.json``: (name, unit, description)."""
 
 
 def versions() -> dict[str, str]:
+    """Versions of Python and the libraries a run depends on."""
     out = {"python": platform.python_version()}
     for pkg in ("yak54sim", "jsbsim", "numpy", "pandas"):
         try:
@@ -50,32 +82,108 @@ def _jsonable(obj: Any) -> Any:
 
 
 def format_summary(name: str, status: str, reason: str, m: dict[str, Any]) -> str:
+    """The terminal summary of a run."""
+
     def f(key: str, unit: str, fmt: str = ".1f") -> str:
         v = m.get(key)
-        return "n/a" if v is None else f"{v:{fmt}} {unit}"
+        return "-" if v is None else f"{v:{fmt}} {unit}"
 
+    src = m.get("source", "truth")
     return "\n".join(
         [
             f"{name}: {status} ({reason})",
-            f"  reach and stay within 10 m   {f('time_to_10m_s', 's')}",
-            f"  steady cross-track RMS / max {f('steady_y_rms_m', 'm', '.2f')} / "
+            f"  cross-track figures on the {'true' if src == 'truth' else 'measured'} state",
+            f"  capture (within 5 m of steady) {f('capture_time_s', 's')}, steady offset "
+            f"{f('y_steady_m', 'm', '+.1f')}",
+            f"  reach and stay within 10 m     {f('time_to_10m_s', 's')} (measured "
+            f"{f('time_to_10m_measured_s', 's')})",
+            f"  steady cross-track RMS / max   {f('steady_y_rms_m', 'm', '.2f')} / "
             f"{f('steady_y_max_m', 'm', '.2f')}",
-            f"  max |phi_ref|                {f('max_abs_phi_ref_deg', 'deg')}",
-            f"  max |delta_a|                {f('max_abs_delta_a_deg', 'deg', '.2f')}",
-            f"  delta_a saturated            {f('delta_a_saturated_s', 's')}",
-            f"  altitude excursion           {f('altitude_excursion_m', 'm')}",
-            f"  airspeed excursion           {f('airspeed_excursion_mps', 'm/s')}",
+            f"  max |phi_ref| / |phi|          {f('max_abs_phi_ref_deg', 'deg')} / "
+            f"{f('max_abs_phi_deg', 'deg')}",
+            f"  max |delta_a|, saturated       {f('max_abs_delta_a_deg', 'deg', '.2f')}, "
+            f"{f('delta_a_saturated_s', 's')}",
+            f"  altitude / airspeed excursion  {f('altitude_excursion_m', 'm')} / "
+            f"{f('airspeed_excursion_mps', 'm/s')}",
         ]
     )
 
 
-def _clear_run_folder(out: Path) -> None:
-    """Remove a previous run's files so nothing stale looks current."""
-    if out.is_dir():
-        for name in ("summary.json", "summary.json.part", "run.csv", "scenario.yaml"):
-            (out / name).unlink(missing_ok=True)
-        for png in out.glob("*.png"):
-            png.unlink()
+def summary_markdown() -> str:
+    """docs/summary-format.md, generated from :data:`SUMMARY_FIELDS` and sim.metrics."""
+    from sim.metrics import CAPTURE_BAND_M, SETTLE_S, STEADY_FRACTION, metric_rows
+
+    lines = [
+        "# Run summary format (`summary.json`)",
+        "",
+        "<!-- GENERATED by `yak54sim docs` from yak54sim/run.py and sim/metrics.py; do not "
+        "edit. -->",
+        "",
+        "Every run folder ends with `summary.json`, written last: a folder without it is not a "
+        "finished run. JSON `null` stands for a figure that is not defined (NaN), and `notes` "
+        "says why. Cross-track figures are computed on the true state when the log has it "
+        "(`metrics.source` = `truth`), on the flight computer's measured `y_m` otherwise "
+        "(a flight log); the `*_measured_*` figures always use `y_m`. Capture band "
+        f"{CAPTURE_BAND_M:g} m around the steady offset (the median of y over the last "
+        f"{STEADY_FRACTION:.3g} of the log); excursions after the first {SETTLE_S:g} s.",
+        "",
+        "## Top-level fields",
+        "",
+        "| field | unit | description |",
+        "|---|---|---|",
+    ]
+    lines += [f"| `{n}` | {u} | {d} |" for n, u, d in SUMMARY_FIELDS]
+    lines += [
+        "",
+        "## `metrics`",
+        "",
+        "| field | unit | definition | window | truth or measured |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [f"| `{n}` | {u} | {d} | {w} | {s} |" for n, u, d, w, s in metric_rows()]
+    return "\n".join(lines) + "\n"
+
+
+class _Signals:
+    """SIGINT/SIGTERM while flying: the first asks the loop to stop at its next step (and is
+    remembered, so the exit code says so); a second one falls to the default action
+    (KeyboardInterrupt for SIGINT, termination for SIGTERM), abandoning the run."""
+
+    NAMES = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}
+
+    def __init__(self) -> None:
+        self.received: int | None = None
+        self._old: dict[int, Any] = {}
+
+    def __enter__(self) -> _Signals:
+        for sig in self.NAMES:
+            self._old[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        self.received = signum
+        signal.signal(
+            signum, signal.default_int_handler if signum == signal.SIGINT else signal.SIG_DFL
+        )
+
+    def stop(self) -> bool:
+        return self.received is not None
+
+    @property
+    def name(self) -> str | None:
+        return None if self.received is None else self.NAMES[self.received]
+
+    @property
+    def exit_code(self) -> int:
+        return (
+            exit_codes.INTERRUPTED_SIGINT
+            if self.received == signal.SIGINT
+            else exit_codes.INTERRUPTED_SIGTERM
+        )
 
 
 def build_parser(prog: str = "run-scenario") -> argparse.ArgumentParser:
@@ -83,6 +191,9 @@ def build_parser(prog: str = "run-scenario") -> argparse.ArgumentParser:
     p.add_argument("file", type=Path, help="scenario YAML file")
     p.add_argument(
         "--out", type=Path, default=None, help="run folder (default: <output.dir>/<scenario name>)"
+    )
+    p.add_argument(
+        "--force", action="store_true", help="replace an existing run folder (never another folder)"
     )
     p.add_argument(
         "--set",
@@ -102,7 +213,12 @@ def build_parser(prog: str = "run-scenario") -> argparse.ArgumentParser:
     )
     p.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.add_argument("--json", action="store_true", help="print summary.json instead of the summary")
     return p
+
+
+def _err(prog: str, message: str) -> None:
+    print(f"{prog}: error: {message}", file=sys.stderr)
 
 
 def main(argv: list[str] | None = None, prog: str = "run-scenario") -> int:
@@ -114,27 +230,69 @@ def main(argv: list[str] | None = None, prog: str = "run-scenario") -> int:
     try:
         scenario = load_scenario(args.file, overrides)
     except ScenarioError as exc:
-        print(f"run-scenario: error: {exc}", file=sys.stderr)
-        return 2
+        _err(prog, str(exc))
+        return exit_codes.BAD_INPUT
     step_s = 1.0 / scenario.rates.control_hz
     if args.duration is not None and not args.duration >= step_s:
+        _err(prog, f"--duration {args.duration}: must be at least one loop step ({step_s:g} s)")
+        return exit_codes.BAD_INPUT
+    warnings = [str(w) for w in getattr(scenario, "warnings", ())]
+    for w in warnings:
+        print(f"{prog}: warning: {args.file}: {w}", file=sys.stderr)
+    try:
+        if args.out is None:
+            target = Path(scenario.output.dir) / check_name(scenario.name, "scenario name")
+        else:
+            target = args.out
+        with _Signals() as sig, RunFolder(target, force=args.force) as folder:
+            code, summary = _fly_and_write(scenario, args, folder, sig, warnings, prog)
+    except RunFolderError as exc:
+        _err(prog, str(exc))
+        return exc.code
+    except KeyboardInterrupt:
+        _err(prog, "interrupted twice: the run was abandoned and nothing was written")
+        return exit_codes.INTERRUPTED_SIGINT
+    if summary is None:
+        return code
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    elif not args.quiet:
         print(
-            f"run-scenario: error: --duration {args.duration}: must be at least one loop step "
-            f"({step_s:g} s)",
-            file=sys.stderr,
+            format_summary(scenario.name, summary["status"], summary["reason"], summary["metrics"])
         )
-        return 2
+        for note in summary.get("notes", []):
+            print(f"  note: {note}")
+        print(
+            f"  wrote {target}/ ({', '.join(summary['files'])}, summary.json); "
+            f"{summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s"
+        )
+    if sig.received is not None:
+        what = (
+            "the run is marked interrupted"
+            if summary["status"] == "interrupted"
+            else ("the run had finished and was written whole")
+        )
+        _err(prog, f"stopped by {sig.name}: {what} ({target})")
+        return sig.exit_code
+    return exit_codes.OK if summary["status"] == "completed" else exit_codes.FAILED
 
-    out = args.out if args.out is not None else Path(scenario.output.dir) / scenario.name
-    if out.exists() and not out.is_dir():
-        print(f"run-scenario: error: --out {out}: exists and is not a folder", file=sys.stderr)
-        return 2
+
+def _fly_and_write(
+    scenario: Any,
+    args: argparse.Namespace,
+    folder: RunFolder,
+    sig: _Signals,
+    warnings: list[str],
+    prog: str,
+) -> tuple[int, dict[str, Any] | None]:
+    """Fly the scenario and write the run into ``folder``; (exit code, summary or None)."""
     from sim.loop import SetupError, run  # after validation: bad input costs no JSBSim start
+    from sim.metrics import explain
     from sim.plant import PlantError
 
     bar = None
     progress = None
-    if not args.quiet and sys.stderr.isatty():
+    if not args.quiet and not args.json and sys.stderr.isatty():
         from tqdm import tqdm
 
         total = (
@@ -147,70 +305,63 @@ def main(argv: list[str] | None = None, prog: str = "run-scenario") -> int:
         def progress(k: int, n: int) -> None:
             bar.update(1)
 
+    base = {"scenario": scenario.name, "file": str(args.file)}
     wall0 = time.perf_counter()
     try:
-        result = run(scenario, duration_s=args.duration, progress=progress)
-    except SetupError as exc:
-        if bar is not None:
-            bar.close()
-        print(f"run-scenario: error: {exc}", file=sys.stderr)
-        return 2
-    except PlantError as exc:
-        if bar is not None:
-            bar.close()
-        print(f"run-scenario: error: {args.file}: {exc}", file=sys.stderr)
-        return 2
-    except Exception as exc:  # a crash before the first step: say why, exit 1
-        if bar is not None:
-            bar.close()
-        _clear_run_folder(out)
-        out.mkdir(parents=True, exist_ok=True)
+        result = run(scenario, duration_s=args.duration, progress=progress, stop=sig.stop)
+    except (SetupError, PlantError) as exc:
+        _err(prog, f"{args.file}: {exc}" if isinstance(exc, PlantError) else str(exc))
+        return exit_codes.BAD_INPUT, None
+    except Exception as exc:  # a crash before the first step: say why, keep a summary
         summary = {
-            "scenario": scenario.name,
-            "file": str(args.file),
+            **base,
             "status": "crashed",
             "reason": f"{type(exc).__name__}: {exc}",
             "traceback": traceback.format_exc(),
+            "files": [],
             "versions": versions(),
         }
-        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-        print(
-            f"run-scenario: run crashed: {type(exc).__name__}: {exc} (see {out}/summary.json)",
-            file=sys.stderr,
-        )
-        return 1
+        folder.commit(summary)
+        _err(prog, f"run crashed: {type(exc).__name__}: {exc} (see {folder.target}/summary.json)")
+        return exit_codes.FAILED, None
+    finally:
+        if bar is not None:
+            bar.close()
     wall = time.perf_counter() - wall0
-    if bar is not None:
-        bar.close()
 
     from sim.log import write_csv
 
-    _clear_run_folder(out)
-    out.mkdir(parents=True, exist_ok=True)
-    write_csv(result.log, out / "run.csv")
-    (out / "scenario.yaml").write_text(scenario.to_yaml())
-    metrics = result.metrics.as_dict()
+    folder.write("run.csv", lambda p: write_csv(result.log, p))
+    folder.write_text("scenario.yaml", scenario.to_yaml())
     figures: list[str] = []
     if not args.no_plots and scenario.output.plots and len(result.log) > 1:
         from analysis.plots import save_figures
         from guidance.registry import make_law
 
         law = make_law(scenario.guidance.law, scenario.guidance_overrides())
-        paths = save_figures(
-            result.log,
-            out,
-            title=f"{scenario.name} ({scenario.guidance.law} + {scenario.autopilot.roll.law})",
-            manifold=law.manifold_chi_e,
+        paths = folder.write(
+            ".",
+            lambda p: save_figures(
+                result.log,
+                p,
+                title=f"{scenario.name} ({scenario.guidance.law} + {scenario.autopilot.roll.law})",
+                manifold=law.manifold_chi_e,
+            ),
         )
-        figures = [p.name for p in paths]
+        figures = sorted(q.name for q in Path(paths).glob("*.png"))
     sim_s = len(result.log) / scenario.rates.control_hz
+    reason = result.reason
+    if result.status == "interrupted" and sig.name is not None:
+        reason = f"{reason} by {sig.name}"
     summary = {
-        "scenario": scenario.name,
-        "file": str(args.file),
+        **base,
         "seed": result.seed,
         "status": result.status,
-        "reason": result.reason,
-        "metrics": metrics,
+        "reason": reason,
+        **({"signal": sig.name} if sig.name is not None else {}),
+        "metrics": result.metrics.as_dict(),
+        "notes": explain(result.log, result.metrics, result.status),
+        "warnings": warnings,
         "trim": _jsonable(result.trim),
         "simulated_s": sim_s,
         "wall_s": round(wall, 3),
@@ -218,17 +369,5 @@ def main(argv: list[str] | None = None, prog: str = "run-scenario") -> int:
         "files": ["run.csv", "scenario.yaml", *figures],
         "versions": versions(),
     }
-    tmp = out / "summary.json.part"
-    tmp.write_text(json.dumps(summary, indent=2) + "\n")
-    tmp.replace(out / "summary.json")
-    if not args.quiet:
-        print(format_summary(scenario.name, result.status, result.reason, metrics))
-        print(
-            f"  wrote {out}/ ({', '.join(summary['files'])}, summary.json); "
-            f"{sim_s:.0f} s simulated in {wall:.1f} s"
-        )
-    return 0 if result.status == "completed" else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    folder.commit(_jsonable(summary))
+    return exit_codes.OK, summary
