@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 
 from guidance.design import DesignInputError, check, laws
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, FAILED, OK
 
 

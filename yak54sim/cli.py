@@ -2,7 +2,7 @@
 
 Each subcommand is a thin layer over a library function, in its own module, imported only when
 it is called (so ``yak54sim --help`` and a bad argument cost no JSBSim, pandas or matplotlib
-start). Shared conventions: the exit codes of :mod:`yak54sim.exit_codes` (listed by every
+start). Shared conventions (yak54sim/arguments.py builds every subcommand's parser): the exit codes of :mod:`yak54sim.exit_codes` (listed by every
 ``--help``), ``--quiet`` to print nothing but errors, ``--out`` for where results go, and
 ``--json`` where a result is printed.
 
@@ -11,7 +11,6 @@ start). Shared conventions: the exit codes of :mod:`yak54sim.exit_codes` (listed
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import sys
 from collections.abc import Sequence
@@ -64,24 +63,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return BAD_INPUT
     module = importlib.import_module(SUBCOMMANDS[name][0])
     return int(module.main(rest, prog=f"yak54sim {name}"))
-
-
-def subcommand_parser(prog: str, description: str) -> argparse.ArgumentParser:
-    """An argument parser with the shared conventions: the exit-code table as epilog, and
-    usage errors reported as bad input (exit 2) without a traceback."""
-    return _Parser(
-        prog=prog,
-        description=description,
-        epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(BAD_INPUT)
 
 
 def run_scenario_main() -> int:

@@ -12,7 +12,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import FAILED, OK, OUTPUT_ERROR
 
 ROOT = Path(__file__).resolve().parent.parent

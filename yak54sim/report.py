@@ -16,7 +16,7 @@ from sim.plant import (
     TrimRangeError,
     isa_density,
 )
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, OK
 
 

@@ -28,7 +28,7 @@ from typing import Any
 
 from sim.scenario import ScenarioError, load_scenario
 from yak54sim import exit_codes
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.runfolder import RunFolder, RunFolderError, check_name
 
 SUMMARY_FIELDS: tuple[tuple[str, str, str], ...] = (
