@@ -2,9 +2,10 @@
 
 Each subcommand is a thin layer over a library function, in its own module, imported only when
 it is called (so ``yak54sim --help`` and a bad argument cost no JSBSim, pandas or matplotlib
-start). Shared conventions (yak54sim/arguments.py builds every subcommand's parser): the exit codes of :mod:`yak54sim.exit_codes` (listed by every
-``--help``), ``--quiet`` to print nothing but errors, ``--out`` for where results go, and
-``--json`` where a result is printed.
+start). Shared conventions (:func:`yak54sim.arguments.subcommand_parser` builds every
+subcommand's parser): the exit codes of :mod:`yak54sim.exit_codes` (listed by every ``--help``),
+``--quiet`` to print nothing but errors, ``--out`` for where results go, and ``--json`` where a
+result is printed.
 
 ``run-scenario FILE ...`` is the same as ``yak54sim run FILE ...``.
 """
