@@ -292,3 +292,20 @@ def test_a_really_full_disk_gives_one_line_and_no_half_run(tmpfs, capsys):
     assert "no space left on the device" in err and err.strip().count("\n") == 0
     assert not out.exists()
     _no_leftovers(small)
+
+
+def test_a_rerun_without_out_takes_the_next_free_name(tmp_path, capsys):
+    args = [str(LOITER), "--duration", "2", "--no-plots", "--set", f"output.dir={tmp_path}"]
+    assert main(args) == 0
+    first = _digest(tmp_path / "loiter")
+    assert main([*args, "--seed", "4"]) == 0
+    assert "loiter-2/" in capsys.readouterr().out
+    assert _digest(tmp_path / "loiter") == first
+    assert _consistent(tmp_path / "loiter-2")["seed"] == 4
+    (tmp_path / "loiter-3").mkdir()
+    (tmp_path / "loiter-3" / "notes.txt").write_text("not a run")
+    assert main([*args, "--seed", "6"]) == 0  # a foreign folder is passed over, not touched
+    assert _consistent(tmp_path / "loiter-4")["seed"] == 6
+    assert (tmp_path / "loiter-3" / "notes.txt").read_text() == "not a run"
+    assert main([*args, "--seed", "7", "--force"]) == 0  # --force replaces the named folder
+    assert _consistent(tmp_path / "loiter")["seed"] == 7

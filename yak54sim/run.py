@@ -5,10 +5,12 @@ and write its run folder.
 The run folder (default ``<output.dir>/<name>``) receives ``run.csv`` (one row per loop step),
 ``scenario.yaml`` (the resolved scenario: ``run-scenario scenario.yaml`` reruns it), the PNG
 figures and, last, ``summary.json`` (fields: docs/summary-format.md). It is written into a
-temporary sibling folder and renamed into place when complete (yak54sim/runfolder.py): an
-existing run folder is kept unless ``--force`` is given; a folder that is not a run folder is
-never replaced. SIGINT (Ctrl-C) or SIGTERM stops the flight at the next loop step and writes
-what was flown, marked ``interrupted``; a second signal abandons the run and writes nothing.
+temporary sibling folder and renamed into place when complete (yak54sim/runfolder.py). An
+existing run is never replaced unless ``--force`` is given: without ``--out`` a rerun goes to
+the first free ``<name>-2``, ``<name>-3`` ...; an explicit ``--out`` that holds a run is refused.
+A folder that is not a run folder is never replaced. SIGINT (Ctrl-C) or SIGTERM stops the
+flight at the next loop step and writes what was flown, marked ``interrupted``; a second signal
+abandons the run and writes nothing.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from typing import Any
 from sim.scenario import ScenarioError, load_scenario
 from yak54sim import exit_codes
 from yak54sim.arguments import subcommand_parser
-from yak54sim.runfolder import RunFolder, RunFolderError, check_name
+from yak54sim.runfolder import RunFolder, RunFolderError, check_name, free_folder
 
 SUMMARY_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("scenario", "-", "the scenario's `name`"),
@@ -240,12 +242,16 @@ def main(argv: list[str] | None = None, prog: str = "run-scenario") -> int:
     for w in warnings:
         print(f"{prog}: warning: {args.file}: {w}", file=sys.stderr)
     try:
-        if args.out is None:
-            target = Path(scenario.output.dir) / check_name(scenario.name, "scenario name")
-        else:
-            target = args.out
-        with _Signals() as sig, RunFolder(target, force=args.force) as folder:
+        if args.out is not None:
+            folder = RunFolder(args.out, force=args.force)
+        elif args.force:
+            name = check_name(scenario.name, "scenario name")
+            folder = RunFolder(Path(scenario.output.dir) / name, force=True)
+        else:  # the default folder: never replace a run, take <name>-2, -3 ... instead
+            folder = free_folder(Path(scenario.output.dir), scenario.name)
+        with _Signals() as sig, folder:
             code, summary = _fly_and_write(scenario, args, folder, sig, warnings, prog)
+        target = folder.target
     except RunFolderError as exc:
         _err(prog, str(exc))
         return exc.code

@@ -107,6 +107,27 @@ def _fsync_dir(path: Path) -> None:
             os.close(fd)
 
 
+def free_folder(parent: Path, name: str, limit: int = 10000) -> RunFolder:
+    """The first usable run folder among ``parent/name``, ``parent/name-2``, ``-3`` ...,
+    entered (locked, temporary folder made): the default of ``yak54sim run`` without ``--out``,
+    so a rerun never destroys the earlier run and never fails for it. Folders that hold a run,
+    are not run folders, or are being written by another run are passed over."""
+    check_name(name)
+    for i in range(1, limit + 1):
+        folder = RunFolder(Path(parent) / (name if i == 1 else f"{name}-{i}"))
+        try:
+            return folder.__enter__()
+        except RunFolderError as exc:
+            if exc.code == exit_codes.BUSY or (
+                exc.code == exit_codes.BAD_INPUT and folder.target.is_dir()
+            ):
+                continue
+            raise
+    raise RunFolderError(
+        f"{parent}: {name}, {name}-2 ... {name}-{limit} are all taken", exit_codes.BAD_INPUT
+    )
+
+
 class RunFolder:
     """A run folder being written; use as a context manager.
 
@@ -146,6 +167,8 @@ class RunFolder:
                 )
 
     def __enter__(self) -> RunFolder:
+        if self._lock_fd is not None:  # entered already (free_folder)
+            return self
         parent = self.target.parent
         try:
             parent.mkdir(parents=True, exist_ok=True)
