@@ -53,7 +53,9 @@ def test_outcome_equals_a_run_in_this_process_for_any_worker_count():
         scenario = scenario_from_dict(__import__("yaml").safe_load(job.scenario_yaml))
         here = run(scenario, seed=job.seed)
         expected = {
-            k: (math.nan if v is None else float(v)) for k, v in here.metrics.as_dict().items()
+            k: (math.nan if v is None else float(v))
+            for k, v in here.metrics.as_dict().items()
+            if not isinstance(v, str)  # text fields (the metrics' source) are not figures
         }
         for outcomes in (one, two):
             got = outcomes[job.key].metrics

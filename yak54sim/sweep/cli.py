@@ -19,7 +19,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import (
     BAD_INPUT,
     BUSY,
@@ -79,9 +79,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep") -> int
         print(f"{prog}: error: --resume and --force exclude each other", file=sys.stderr)
         return BAD_INPUT
     from yak54sim.sweep import runner, store
-    from yak54sim.sweep.sweepfile import SweepError, load_sweep
-
     from yak54sim.sweep.plan import build_plan
+    from yak54sim.sweep.sweepfile import SweepError, load_sweep
 
     try:
         sweep = load_sweep(args.file)

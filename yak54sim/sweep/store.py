@@ -69,10 +69,11 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
 
 
 def metric_names() -> list[str]:
-    """The metrics of ``sim.metrics.Metrics``, in its order."""
+    """The numeric metrics of ``sim.metrics.Metrics``, in its order (text fields such as
+    ``source`` are not results columns)."""
     from sim.metrics import Metrics
 
-    return [f.name for f in dataclasses.fields(Metrics)]
+    return [f.name for f in dataclasses.fields(Metrics) if f.type in ("float", "int", float, int)]
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:

@@ -52,10 +52,10 @@ def run_context() -> Any:
     return ctx or None
 
 
-def _accepts_context() -> bool:
+def _accepts(name: str) -> bool:
     from sim.loop import run
 
-    return "context" in inspect.signature(run).parameters
+    return name in inspect.signature(run).parameters
 
 
 def _clean_metrics(metrics: dict[str, Any]) -> dict[str, float]:
@@ -75,7 +75,8 @@ def execute(job: RunJob, timeout_s: float | None = None) -> RunOutcome:
 
     Status: ``completed``, ``diverged`` or ``crashed`` as ``run()`` says; ``crashed`` also for a
     scenario the worker cannot build (reason and traceback in ``error``); ``timeout`` when the
-    run passed ``timeout_s`` seconds of wall clock (checked every simulated second).
+    run passed ``timeout_s`` seconds of wall clock (checked every loop step through
+    ``run(stop=...)``, or every simulated second where ``run`` has no ``stop``).
     """
     import yaml
 
@@ -87,17 +88,30 @@ def execute(job: RunJob, timeout_s: float | None = None) -> RunOutcome:
         scenario = scenario_from_dict(yaml.safe_load(job.scenario_yaml), f"sweep job {job.key}")
         kwargs: dict[str, Any] = {}
         ctx = run_context()
-        if ctx is not None and _accepts_context():
+        if ctx is not None and _accepts("context"):
             kwargs["context"] = ctx
         if timeout_s is not None:
             deadline = t0 + timeout_s
+            if _accepts("stop"):  # asked every loop step; the run ends "interrupted"
+                kwargs["stop"] = lambda: time.perf_counter() > deadline
+            else:
 
-            def progress(k: int, n: int) -> None:
-                if time.perf_counter() > deadline:
-                    raise RunTimeout(f"wall-clock timeout {timeout_s:g} s")
+                def progress(k: int, n: int) -> None:
+                    if time.perf_counter() > deadline:
+                        raise RunTimeout(f"wall-clock timeout {timeout_s:g} s")
 
-            kwargs["progress"] = progress
+                kwargs["progress"] = progress
         result = run(scenario, seed=job.seed, duration_s=job.duration_s, **kwargs)
+        if result.status == "interrupted":
+            return RunOutcome(
+                job.key,
+                "timeout",
+                f"wall-clock timeout {timeout_s:g} s ({result.reason})",
+                _clean_metrics(result.metrics.as_dict()),
+                time.perf_counter() - t0,
+                result.log if job.keep_log else None,
+                None,
+            )
     except RunTimeout as exc:
         return RunOutcome(job.key, "timeout", str(exc), {}, time.perf_counter() - t0, None, None)
     except Exception as exc:  # a defect or a refused scenario: recorded, the sweep goes on
