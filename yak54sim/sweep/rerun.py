@@ -1,5 +1,5 @@
-"""``yak54sim sweep-rerun DIR KEY [--out RUNDIR] [--no-plots] [--quiet]``: fly one row of a
-sweep alone, as ``run-scenario`` does, and write its run folder.
+"""``yak54sim sweep-rerun DIR KEY [--out RUNDIR] [--force] [--no-plots] [--quiet]``: fly one
+row of a sweep alone, as ``run-scenario`` does, and write its run folder.
 
 The row's resolved scenario (from DIR/plan.parquet) is written to RUNDIR/../<name>.yaml and
 flown with the row's seed through ``yak54sim run``: the same log, byte for byte, as the row
@@ -24,6 +24,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep-rerun") 
     ap.add_argument("dir", type=Path, help="sweep folder")
     ap.add_argument("key", help="row key, e.g. r00017-pigc (results.csv column `key`)")
     ap.add_argument("--out", type=Path, default=None, help="run folder (default DIR/reruns/KEY)")
+    ap.add_argument("--force", action="store_true", help="replace an earlier rerun's folder")
     ap.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
     ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
     args = ap.parse_args(argv)
@@ -49,8 +50,9 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep-rerun") 
         print(f"{prog}: error: cannot write {scenario_file}: {exc.strerror}", file=sys.stderr)
         return OUTPUT_ERROR
     run_args = [str(scenario_file), "--seed", str(int(row["seed"])), "--out", str(out)]
-    if args.no_plots:
-        run_args.append("--no-plots")
+    for flag in ("force", "no_plots"):
+        if getattr(args, flag):
+            run_args.append("--" + flag.replace("_", "-"))
     if args.quiet:
         run_args.append("--quiet")
     else:

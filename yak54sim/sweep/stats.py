@@ -174,7 +174,7 @@ def rates(results: pd.DataFrame, variants: list[str]) -> list[Rates]:
 def _paired(results: pd.DataFrame, a: str, b: str, column: str) -> pd.DataFrame:
     left = results.loc[results["variant"] == a, ["run", column]].set_index("run")
     right = results.loc[results["variant"] == b, ["run", column]].set_index("run")
-    return left.join(right, how="inner", lsuffix="_a", rsuffix="_b")
+    return left.merge(right, left_index=True, right_index=True, suffixes=("_a", "_b"))
 
 
 @dataclass(frozen=True)

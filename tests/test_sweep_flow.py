@@ -1,0 +1,195 @@
+"""Whole sweeps through ``yak54sim sweep``: the same results with 1 worker, 2 workers and a Dask
+cluster; any row rerun alone gives its metrics and log; a SIGKILLed sweep resumed loses and
+repeats nothing; failures and hangs are recorded while the others complete; the report opens
+in a browser."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import sweep_faults  # noqa: F401 - registers the fault-injection laws in this process
+from html_check import chromium_available, open_report
+
+from yak54sim.docs import ROOT
+from yak54sim.sweep.cli import main as sweep_main
+from yak54sim.sweep.report import main as report_main
+from yak54sim.sweep.rerun import main as rerun_main
+
+BASE = (ROOT / "scenarios" / "loiter.yaml").resolve()
+SWEEP = f"""\
+name: t6
+base: {BASE}
+set: {{duration_s: 20}}
+runs: 6
+seed: 99
+sampler: lhs
+vary:
+  wind.speed_mps: {{dist: uniform, low: 0.0, high: 8.0}}
+  wind.from_deg: {{dist: uniform, low: 0.0, high: 360.0}}
+compare:
+  guidance.law: [sigma_p, l1]
+timeout_s: 60
+keep_logs: {{failures: true, worst: 1, metric: steady_y_max_m, sample: 2}}
+"""
+
+
+def _values(out: Path) -> pd.DataFrame:
+    """results.parquet without wall_s (the one column that is a measurement of the machine)."""
+    return pd.read_parquet(out / "results.parquet").drop(columns=["wall_s"])
+
+
+@pytest.fixture(scope="module")
+def sweep_file(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("sweepfile") / "t6.yaml"
+    path.write_text(SWEEP, encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def one_worker(sweep_file, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("w1") / "t6"
+    assert sweep_main([str(sweep_file), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+    return out
+
+
+@pytest.mark.slow
+def test_two_workers_and_dask_give_the_same_results(sweep_file, one_worker, tmp_path):
+    from distributed import LocalCluster
+
+    ref = _values(one_worker)
+    assert len(ref) == 12 and set(ref["status"]) == {"completed"}
+    two = tmp_path / "w2"
+    assert sweep_main([str(sweep_file), "--out", str(two), "--workers", "2", "--quiet"]) == 0
+    pd.testing.assert_frame_equal(_values(two), ref)
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        dask = tmp_path / "dask"
+        code = sweep_main(
+            [str(sweep_file), "--out", str(dask), "--dask", cluster.scheduler_address, "--quiet"]
+        )
+    assert code == 0
+    pd.testing.assert_frame_equal(_values(dask), ref)
+    # the kept logs are the same bytes too
+    for key in ref.loc[ref["log_kept"], "key"]:
+        for other in (two, dask):
+            assert (other / "logs" / key / "run.csv").read_bytes() == (
+                one_worker / "logs" / key / "run.csv"
+            ).read_bytes()
+
+
+@pytest.mark.slow
+def test_any_row_rerun_alone_reproduces_its_metrics_and_log(one_worker, tmp_path):
+    results = pd.read_parquet(one_worker / "results.parquet")
+    kept = results[results["log_kept"]]
+    assert len(kept) >= 4  # the sample of 2 draws x 2 laws, plus the worst of each law
+    for row in [kept.iloc[0], results[~results["log_kept"]].iloc[-1]]:
+        out = tmp_path / row["key"]
+        assert (
+            rerun_main([str(one_worker), row["key"], "--out", str(out), "--no-plots", "--quiet"])
+            == 0
+        )
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["seed"] == row["seed"]
+        for name, value in summary["metrics"].items():
+            if name in results.columns:
+                got = float("nan") if value is None else float(value)
+                assert got == row[name] or (pd.isna(got) and pd.isna(row[name])), name
+        if row["log_kept"]:
+            assert (out / "run.csv").read_bytes() == (
+                one_worker / "logs" / row["key"] / "run.csv"
+            ).read_bytes()
+
+
+@pytest.mark.slow
+def test_sigkill_then_resume_loses_and_repeats_nothing(sweep_file, one_worker, tmp_path):
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "yak54sim", "sweep", str(sweep_file), "--out", str(out)]
+    proc = subprocess.Popen([*cmd, "--workers", "1", "--quiet"], cwd=ROOT)
+    parts = out / "parts"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if parts.is_dir() and len(list(parts.glob("r*.json"))) >= 4:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(30)
+    before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in parts.glob("r*.json")}
+    assert 4 <= len(before) < 12, "the kill came too late to test anything"
+    resumed = subprocess.run(
+        [*cmd, "--workers", "2", "--resume"], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"resume: {len(before)} rows recorded, {12 - len(before)} to fly" in resumed.stdout
+    assert f"flew {12 - len(before)} rows" in resumed.stdout
+    after = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in parts.glob("r*.json")}
+    assert len(after) == 12
+    assert {k: after[k] for k in before} == before  # nothing finished was flown again
+    pd.testing.assert_frame_equal(_values(out), _values(one_worker))
+
+
+@pytest.mark.slow
+def test_diverging_and_hanging_draws_are_recorded_and_the_others_complete(tmp_path):
+    path = tmp_path / "faults.yaml"
+    path.write_text(
+        f"""\
+base: {BASE}
+set: {{duration_s: 6}}
+runs: 2
+seed: 5
+vary:
+  wind.speed_mps: {{dist: uniform, low: 0.0, high: 8.0}}
+compare:
+  sets:
+    ok: {{guidance.law: sigma_p}}
+    diverges: {{guidance.law: test_diverge}}
+    hangs: {{guidance.law: test_hang}}
+timeout_s: 3
+plugins: [sweep_faults]
+keep_logs: {{failures: true}}
+""",
+        encoding="utf-8",
+    )
+    out = tmp_path / "out"
+    t0 = time.perf_counter()
+    assert sweep_main([str(path), "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    assert time.perf_counter() - t0 < 120
+    res = pd.read_parquet(out / "results.parquet").set_index("key")
+    assert len(res) == 6
+    for run in (0, 1):
+        assert res.at[f"r0000{run}-ok", "status"] == "completed"
+        assert res.at[f"r0000{run}-diverges", "status"] == "diverged"
+        assert "injected divergence" in res.at[f"r0000{run}-diverges", "reason"]
+        assert res.at[f"r0000{run}-diverges", "log_kept"]  # failures keep their log
+        assert res.at[f"r0000{run}-hangs", "status"] == "timeout"
+        assert "wall-clock timeout 3 s" in res.at[f"r0000{run}-hangs", "reason"]
+    report = (out / "report.md").read_text()
+    assert "Disagreement gallery" in report and "sweep-rerun" in report
+
+
+@pytest.mark.slow
+def test_report_regenerates_and_opens_in_headless_chromium(one_worker, tmp_path):
+    assert chromium_available(), "Debian chromium and chromium-driver are needed (.ci/run)"
+    (one_worker / "report.html").unlink()
+    assert report_main([str(one_worker), "--quiet"]) == 0
+    md = (one_worker / "report.md").read_text()
+    for section in ("Headline", "Outcomes and rates", "Paired comparisons", "Sensitivity"):
+        assert f"## {section}" in md
+    page = open_report(one_worker / "report.html")
+    assert page.images >= 4
+    assert page.images_loaded == page.images
+    assert page.console_errors == []
+
+
+def test_sweep_report_on_a_folder_without_results_is_bad_input(tmp_path, capsys):
+    assert report_main([str(tmp_path)]) == 2
+    assert "not a flown sweep folder" in capsys.readouterr().err
+    assert os.listdir(tmp_path) == []
