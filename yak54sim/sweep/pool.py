@@ -143,20 +143,26 @@ def map_runs(
 
 
 def _worker_main(conn: Any, timeout_s: float | None, modules: tuple[str, ...]) -> None:
-    """Body of a local worker process: import once, say ready, then fly jobs until told to stop."""
+    """Body of a local worker process: import once, say ready, then fly jobs until told to stop.
+
+    Ctrl-C reaches the whole process group; the parent stops the workers, so they ignore it.
+    A parent that is gone (killed) ends the worker at its next message."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     from yak54sim.sweep import worker
 
-    worker.preload(modules)
-    worker.run_context()
-    conn.send("ready")
-    while True:
-        try:
+    try:
+        worker.preload(modules)
+        worker.run_context()
+        conn.send("ready")
+        while True:
             job = conn.recv()
-        except (EOFError, OSError):
-            return
-        if job is None:
-            return
-        conn.send(worker.execute(job, timeout_s))
+            if job is None:
+                return
+            conn.send(worker.execute(job, timeout_s))
+    except (EOFError, OSError):  # the parent went away
+        return
 
 
 class _Proc:
