@@ -21,11 +21,14 @@ from yak54sim.sweep import stats
 from yak54sim.sweep.retention import rerun_command
 from yak54sim.sweep.store import META, RESULTS, read_meta, read_results
 
-PLOT_METRICS = ("steady_y_max_m", "steady_y_rms_m", "time_to_10m_s", "max_abs_phi_ref_deg")
+PLOT_METRICS = ("steady_y_max_m", "abs_y_steady_m", "time_to_10m_s", "max_abs_phi_ref_deg")
 """Metrics drawn in the figures (those present in the results)."""
 GALLERY_MAX = 30
 NOT_COMPARED = ("duration_s",)
-"""Metrics kept in the results but not compared (the same for every completed run)."""
+"""Metrics kept in the results but not reported (the same for every completed run)."""
+SIGNED = ("y_steady_m",)
+"""Signed metrics: reported and correlated, but not ranked (lower is not better); the report
+ranks their magnitude ``abs_<name>`` instead."""
 
 
 def _pairs(variants: list[str]) -> list[tuple[str, str]]:
@@ -40,7 +43,15 @@ def build_report(out: Path):
     meta = read_meta(out)
     results = read_results(out)
     variants = [v for v in meta["variants"] if v in set(results["variant"])]
-    metrics = [m for m in meta["metrics"] if m in results.columns and m not in NOT_COMPARED]
+    metrics = []
+    for m in meta["metrics"]:
+        if m in results.columns and m not in NOT_COMPARED:
+            metrics.append(m)
+            if m in SIGNED:
+                results[f"abs_{m}"] = results[m].abs()
+                metrics.append(f"abs_{m}")
+    ranked = [m for m in metrics if m not in SIGNED]
+    headline_metrics = [m for m in ranked if "_measured_" not in m]
     keys = list(meta["vary"])
     plot_metrics = [m for m in PLOT_METRICS if m in metrics]
     n_runs = results["run"].nunique()
@@ -52,9 +63,10 @@ def build_report(out: Path):
         f"Sweep file `{meta['file']}`: {meta['runs']} draws "
         f"({meta['sampler']} sampler, seed {meta['seed']}) x {len(meta['variants'])} variant(s) "
         f"= {meta['rows']} rows; {len(results)} recorded ({n_runs} draws). Every variant flies "
-        "the same draws with the same turbulence and sensor noise. All metrics are lower-is-"
-        "better; intervals are 95 % (bootstrap for statistics, Wilson for rates). Regenerate "
-        f"with `yak54sim sweep-report {out}`."
+        "the same draws with the same turbulence and sensor noise. Metrics are defined in "
+        "`docs/summary-format.md`; all but the signed `y_steady_m` are lower-is-better (its "
+        "magnitude `abs_y_steady_m` is ranked). Intervals are 95 % (bootstrap for statistics, "
+        f"Wilson for rates). Regenerate with `yak54sim sweep-report {out}`."
     )
     if len(results) < meta["rows"]:
         rep.paragraph(
@@ -62,7 +74,7 @@ def build_report(out: Path):
             f"yet (`yak54sim sweep {meta['file']} --out {out} --resume`)."
         )
 
-    heads = stats.headlines(results, metrics, variants)
+    heads = stats.headlines(results, headline_metrics, variants)
     if heads:
         rep.heading("Headline")
         rep.bullets([h.text() for h in heads])
@@ -110,7 +122,7 @@ def build_report(out: Path):
     if len(variants) >= 2:
         rep.heading("Paired comparisons (same draws)")
         prow = []
-        for metric in metrics:
+        for metric in ranked:
             for a, b in _pairs(variants):
                 c = stats.paired(results, metric, a, b)
                 if c.n:
@@ -185,11 +197,14 @@ def build_report(out: Path):
     numeric = [k for k in keys if pd.api.types.is_numeric_dtype(results[k])]
     if numeric and len(results) >= 3:
         rep.heading("Sensitivity to the drawn inputs")
-        sens = stats.sensitivity(results, metrics, numeric, variants, meta["sampler"] == "sobol")
+        sens_metrics = [m for m in metrics if "_measured_" not in m and not m.startswith("abs_")]
+        sens = stats.sensitivity(
+            results, sens_metrics, numeric, variants, meta["sampler"] == "sobol"
+        )
         header = ["metric", "variant", *[f"`{k}`" for k in numeric]]
         by = {(s.metric, s.variant, s.key): s for s in sens}
         rows = []
-        for metric in metrics:
+        for metric in sens_metrics:
             for v in variants:
                 cells = []
                 for k in numeric:
