@@ -75,3 +75,38 @@ def test_duplicate_keys_refused():
     job = _job("same", "sigma_p", 1)
     with pytest.raises(ValueError, match="duplicate job keys"):
         list(map_runs([job, job], workers=1, progress=False))
+
+
+@pytest.mark.slow
+def test_dask_records_divergence_and_timeout_and_matches_local():
+    from distributed import LocalCluster
+
+    jobs = [
+        _job("ok", "pigc", 8),
+        _job("diverge", "test_diverge", 9),
+        _job("hang", "test_hang", 10),
+    ]
+    local = {o.key: o for o in map_runs(jobs[:1], workers=1, progress=False)}
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        t0 = time.perf_counter()
+        out = {
+            o.key: o
+            for o in map_runs(
+                jobs,
+                timeout_s=3.0,
+                dask_address=cluster.scheduler_address,
+                progress=False,
+                preload=["sweep_faults"],
+            )
+        }
+        assert time.perf_counter() - t0 < 60.0
+    assert out["ok"].status == "completed"
+    assert out["ok"].metrics == local["ok"].metrics or all(
+        a == b or (math.isnan(a) and math.isnan(b))
+        for a, b in zip(out["ok"].metrics.values(), local["ok"].metrics.values(), strict=True)
+    )
+    assert out["diverge"].status == "diverged"
+    assert out["hang"].status == "timeout"
+    assert "wall-clock timeout 3 s" in out["hang"].reason

@@ -109,6 +109,14 @@ def prepare(
                     f"--resume: {sweep.path} no longer gives the plan in {out} (the sweep file, "
                     "its base scenario or the code changed); start over with --force or a new --out"
                 )
+            for stale in [
+                *(out / store.PARTS).glob(".*.part"),
+                *(out / store.LOGS).glob(".*.part"),
+            ]:
+                if stale.is_dir():  # left by a killed sweep mid-write; never a recorded row
+                    shutil.rmtree(stale)
+                else:
+                    stale.unlink()
             return store.done_keys(out) & set(plan["key"])
         for name in _OWN:
             p = out / name
