@@ -2,7 +2,7 @@
 the scaling ratio, against the floor of the same runs' bare JSBSim stepping.
 
     python benchmarks/bench_sweep.py                       # scenarios/sweeps/ci_wind.yaml
-    python benchmarks/bench_sweep.py FILE --repeats 3
+    python benchmarks/bench_sweep.py FILE --repeats 3 --runs 24
     python benchmarks/bench_sweep.py --wind-loiter         # also the whole wind_loiter sweep
 
 Measured side by side in one process, with interleaved repeats and medians:
@@ -24,6 +24,8 @@ figures to read.
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
 import statistics
 import subprocess
 import sys
@@ -57,17 +59,32 @@ def bare_seconds(plan) -> float:
     return total
 
 
+CPU_SHARE: dict[int, list[float]] = {1: [], 2: []}
+"""Per pool measurement: the workers' CPU time over (wall x workers); below 1 the workers were
+waiting for a core (other processes on a shared machine) or for the pool."""
+
+
 def pool_seconds(plan, workers: int) -> float:
+    import resource
+
     from yak54sim.sweep.plan import jobs
     from yak54sim.sweep.pool import map_runs
 
+    c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     outcomes = list(map_runs(jobs(plan), workers=workers, progress=False))
     wall = time.perf_counter() - t0
+    c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
+    CPU_SHARE.setdefault(workers, []).append(cpu / (wall * workers))
     bad = [o for o in outcomes if not o.ok]
     if bad:
         raise SystemExit(f"benchmark rows did not complete: {bad[0].key}: {bad[0].reason}")
     return wall
+
+
+def fmt(values: list[float]) -> str:
+    return "[" + ", ".join(f"{v:.2f}" for v in values) + "]"
 
 
 def main() -> None:
@@ -76,14 +93,19 @@ def main() -> None:
         "file", nargs="?", type=Path, default=ROOT / "scenarios" / "sweeps" / "ci_wind.yaml"
     )
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--runs", type=int, default=None, help="draws (default: the file's runs)")
     ap.add_argument("--wind-loiter", action="store_true", help="also time wind_loiter.yaml")
     args = ap.parse_args()
 
     from yak54sim.sweep.plan import build_plan
     from yak54sim.sweep.sweepfile import load_sweep
 
-    plan = build_plan(load_sweep(args.file))
+    sweep = load_sweep(args.file)
+    if args.runs is not None:
+        sweep = dataclasses.replace(sweep, spec=sweep.spec.model_copy(update={"runs": args.runs}))
+    plan = build_plan(sweep)
     n = len(plan)
+    load0 = os.getloadavg()
     bare, one, two = [], [], []
     for i in range(args.repeats):  # interleaved: drifts in machine load hit all three alike
         order = [("bare", bare), ("1", one), ("2", two)]
@@ -98,8 +120,14 @@ def main() -> None:
     print(f"  sweep, 1 worker           : {rate(w1):8.1f} runs/min  ({w1:.2f} s wall)")
     print(f"  sweep, 2 workers          : {rate(w2):8.1f} runs/min  ({w2:.2f} s wall)")
     print(f"  scaling 2 / 1 workers     : {w1 / w2:8.2f} x   (goal >= 1.8)")
-    print(f"  1 worker / bare floor     : {w1 / b:8.2f} x   the cost of a whole run over bare stepping")
-    print(f"  raw: bare {bare}, 1 worker {one}, 2 workers {two}")
+    print(f"  1 worker / bare floor     : {w1 / b:8.2f} x   (a whole run in a worker over bare)")
+    share = {w: statistics.median(v) for w, v in CPU_SHARE.items() if v}
+    print(
+        f"  workers' CPU share        : {share.get(1, 0):.2f} (1 worker), {share.get(2, 0):.2f} "
+        "(2 workers)  (CPU time / (wall x workers); 1.0 = a core each)"
+    )
+    print(f"  load average before/after : {load0[0]:.2f} / {os.getloadavg()[0]:.2f}")
+    print(f"  raw s: bare {fmt(bare)}, 1 worker {fmt(one)}, 2 workers {fmt(two)}")
     if args.wind_loiter:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
