@@ -1,10 +1,12 @@
 """Fault-injection guidance laws for the sweep tests (not part of the package).
 
-Importing this module registers three laws that fly like a constant wings-level command and then
+This module holds three laws that fly like a constant wings-level command and then
 fail on purpose after ``FAIL_AFTER`` guidance calls (1 s at 50 Hz): ``test_diverge`` raises
 ``FloatingPointError`` (the loop records a divergence), ``test_hang`` sleeps far past any test's
 timeout (a hung run), ``test_die`` kills its own worker process with SIGKILL (a crashed worker).
-Sweep workers import it through ``plugins:`` / ``map_runs(preload=...)``.
+Sweep workers register them by importing ``sweep_fault_plugin`` (``plugins:`` /
+``map_runs(preload=...)``); a test process uses the ``fault_laws`` fixture (registered for the
+test, removed after it, so the other tests of the process see only the real laws).
 """
 
 from __future__ import annotations
@@ -46,6 +48,18 @@ class _Faulty:
         return math.nan
 
 
-for _mode in ("diverge", "hang", "die"):
-    if f"test_{_mode}" not in registry.names():
-        registry.register(f"test_{_mode}", lambda params=None, _m=_mode: _Faulty(_m))
+NAMES = ("test_diverge", "test_hang", "test_die")
+
+
+def register() -> None:
+    """Register the three laws (idempotent)."""
+    for name in NAMES:
+        if name not in registry.names():
+            registry.register(name, lambda params=None, _m=name[5:]: _Faulty(_m))
+
+
+def unregister() -> None:
+    """Remove them again, so other tests of this process see only the real laws (the registry
+    has no public removal: a user law lives as long as its process)."""
+    for name in NAMES:
+        registry._USER.pop(name, None)

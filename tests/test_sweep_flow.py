@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-import sweep_faults  # noqa: F401 - registers the fault-injection laws in this process
+import sweep_faults
 from html_check import chromium_available, open_report
 
 from yak54sim.docs import ROOT
@@ -39,6 +39,14 @@ compare:
 timeout_s: 60
 keep_logs: {{failures: true, worst: 1, metric: steady_y_max_m, sample: 2}}
 """
+
+
+@pytest.fixture
+def fault_laws():
+    """The fault-injection laws registered in this process for one test (workers import them)."""
+    sweep_faults.register()
+    yield
+    sweep_faults.unregister()
 
 
 def _values(out: Path) -> pd.DataFrame:
@@ -137,7 +145,7 @@ def test_sigkill_then_resume_loses_and_repeats_nothing(sweep_file, one_worker, t
 
 
 @pytest.mark.slow
-def test_diverging_and_hanging_draws_are_recorded_and_the_others_complete(tmp_path):
+def test_diverging_and_hanging_draws_are_recorded_and_the_others_complete(tmp_path, fault_laws):
     path = tmp_path / "faults.yaml"
     path.write_text(
         f"""\
@@ -153,7 +161,7 @@ compare:
     diverges: {{guidance.law: test_diverge}}
     hangs: {{guidance.law: test_hang}}
 timeout_s: 3
-plugins: [sweep_faults]
+plugins: [sweep_fault_plugin]
 keep_logs: {{failures: true}}
 """,
         encoding="utf-8",

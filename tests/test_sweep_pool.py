@@ -7,11 +7,19 @@ import math
 import time
 
 import pytest
-import sweep_faults  # noqa: F401 - registers the fault-injection laws here too
+import sweep_faults
 
 from sim.loop import run
 from sim.scenario import load_scenario, perturb, scenario_from_dict
 from yak54sim.sweep.pool import RunJob, map_runs
+
+
+@pytest.fixture
+def fault_laws():
+    """The fault-injection laws registered in this process for one test (workers import them)."""
+    sweep_faults.register()
+    yield
+    sweep_faults.unregister()
 
 
 def _job(key: str, law: str, seed: int, duration_s: float = 6.0, **kw) -> RunJob:
@@ -20,7 +28,7 @@ def _job(key: str, law: str, seed: int, duration_s: float = 6.0, **kw) -> RunJob
     return RunJob(key, s.to_yaml(), seed, **kw)
 
 
-def test_faults_are_recorded_and_the_others_complete():
+def test_faults_are_recorded_and_the_others_complete(fault_laws):
     jobs = [
         _job("ok-a", "sigma_p", 3),
         _job("diverge", "test_diverge", 4),
@@ -31,7 +39,9 @@ def test_faults_are_recorded_and_the_others_complete():
     t0 = time.perf_counter()
     out = {
         o.key: o
-        for o in map_runs(jobs, workers=2, timeout_s=3.0, progress=False, preload=["sweep_faults"])
+        for o in map_runs(
+            jobs, workers=2, timeout_s=3.0, progress=False, preload=["sweep_fault_plugin"]
+        )
     }
     assert set(out) == {j.key for j in jobs}
     assert out["ok-a"].status == out["ok-b"].status == "completed"
@@ -78,7 +88,7 @@ def test_duplicate_keys_refused():
 
 
 @pytest.mark.slow
-def test_dask_records_divergence_and_timeout_and_matches_local():
+def test_dask_records_divergence_and_timeout_and_matches_local(fault_laws):
     from distributed import LocalCluster
 
     jobs = [
@@ -98,7 +108,7 @@ def test_dask_records_divergence_and_timeout_and_matches_local():
                 timeout_s=3.0,
                 dask_address=cluster.scheduler_address,
                 progress=False,
-                preload=["sweep_faults"],
+                preload=["sweep_fault_plugin"],
             )
         }
         assert time.perf_counter() - t0 < 60.0
