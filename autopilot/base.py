@@ -8,9 +8,7 @@ read a clock or a global, and their state is explicit and resettable.
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
@@ -59,18 +57,3 @@ def check_finite(inp: Any, who: str) -> None:
     for key, value in values.items():
         if isinstance(value, float) and not math.isfinite(value):
             raise ValueError(f"{who}: input {key}={value!r} is not finite")
-
-
-def replace_params(params: Any, overrides: Mapping[str, Any] | None, what: str) -> Any:
-    """``params`` (a frozen dataclass) with ``overrides`` replaced field by field; unknown
-    names raise ``KeyError`` naming ``what`` and listing the valid fields. Shared by the
-    guidance-law and roll-autopilot registries."""
-    if not overrides:
-        return params
-    valid = {f.name for f in dataclasses.fields(params)}
-    unknown = sorted(set(overrides) - valid)
-    if unknown:
-        raise KeyError(
-            f"{what} has no parameter(s) {', '.join(unknown)}; valid: {', '.join(sorted(valid))}"
-        )
-    return dataclasses.replace(params, **dict(overrides))

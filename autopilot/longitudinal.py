@@ -27,8 +27,15 @@ from typing import Any, ClassVar
 
 from autopilot.base import check_finite
 from core.constants import G_MPS2, RAD_PER_DEG
+from core.params import ordered, param, validate
 
 DEG = RAD_PER_DEG
+SURFACE_TRAVEL_RAD = 50.0 * DEG
+"""Servo travel (HS5645MG, Appendix A): the widest surface limit or trim a hold may be given."""
+
+
+def _angle(default: float, doc: str, lo: float = -SURFACE_TRAVEL_RAD) -> Any:
+    return param(default, "rad", doc, ge=lo, le=SURFACE_TRAVEL_RAD)
 
 
 def _check(inp: Any, who: str) -> None:
@@ -98,24 +105,50 @@ class AltitudeHold:
 
     @dataclass(frozen=True)
     class Params:
-        kp_h_radpm: float = 0.012  # rad of pitch per m of altitude error
-        ki_h_radpms: float = 0.001  # rad per (m s)
-        kd_h_radspm: float = 0.02  # rad per (m/s) of climb rate
-        i_h_max_rad: float = 5.0 * DEG  # authority of the altitude integrator
-        i_h_band_m: float = 5.0  # the altitude integrator runs only while |e_h| < band
-        theta_max_rad: float = 15.0 * DEG
-        theta_min_rad: float = -10.0 * DEG
-        kp_theta: float = 1.2  # rad of elevator per rad of pitch error
-        ki_theta_ps: float = 0.6  # 1/s
-        kq_s: float = 0.12  # rad of elevator per rad/s of pitch rate
-        i_theta_max_rad: float = 8.0 * DEG  # authority of the pitch integrator
-        k_turn_theta_rad: float = 0.0  # pitch reference per unit (1/cos phi - 1)
-        k_turn_elevator_rad: float = 4.0 * DEG  # nose-up elevator per unit (1/cos phi - 1)
-        phi_turn_max_rad: float = 60.0 * DEG  # cap on |phi| in the feed-forward
-        elevator_trim_rad: float = 0.0
-        theta_trim_rad: float = 0.0
-        elevator_min_rad: float = -25.0 * DEG
-        elevator_max_rad: float = 25.0 * DEG
+        """Gains, limits and trim of the altitude hold (SI)."""
+
+        kp_h_radpm: float = param(
+            0.012, "rad/m", "pitch reference per m of altitude error", ge=0.0, le=1.0
+        )
+        ki_h_radpms: float = param(0.001, "rad/(m s)", "altitude integrator gain", ge=0.0, le=1.0)
+        kd_h_radspm: float = param(
+            0.02, "rad s/m", "pitch reference per m/s of climb rate", ge=0.0, le=1.0
+        )
+        i_h_max_rad: float = _angle(5.0 * DEG, "authority of the altitude integrator", 0.0)
+        i_h_band_m: float = param(
+            5.0, "m", "the altitude integrator runs only while |e_h| < band", ge=0.0, le=1000.0
+        )
+        theta_max_rad: float = param(
+            15.0 * DEG, "rad", "upper limit of the pitch reference", ge=-60 * DEG, le=60 * DEG
+        )
+        theta_min_rad: float = param(
+            -10.0 * DEG, "rad", "lower limit of the pitch reference", ge=-60 * DEG, le=60 * DEG
+        )
+        kp_theta: float = param(
+            1.2, "-", "elevator per rad of pitch error (rad/rad)", ge=0.0, le=20.0
+        )
+        ki_theta_ps: float = param(0.6, "1/s", "pitch integrator gain", ge=0.0, le=20.0)
+        kq_s: float = param(0.12, "s", "elevator per rad/s of pitch rate", ge=0.0, le=10.0)
+        i_theta_max_rad: float = _angle(8.0 * DEG, "authority of the pitch integrator", 0.0)
+        k_turn_theta_rad: float = _angle(0.0, "pitch reference per unit (1/cos phi - 1)")
+        k_turn_elevator_rad: float = _angle(4.0 * DEG, "nose-up elevator per unit (1/cos phi - 1)")
+        phi_turn_max_rad: float = param(
+            60.0 * DEG, "rad", "cap on |phi| in the turn feed-forward", ge=0.0, lt=90.0 * DEG
+        )
+        elevator_trim_rad: float = _angle(0.0, "elevator of the trim (from the plant's trim)")
+        theta_trim_rad: float = param(
+            0.0, "rad", "pitch of the trim (from the plant's trim)", ge=-60 * DEG, le=60 * DEG
+        )
+        elevator_min_rad: float = _angle(-25.0 * DEG, "lower elevator limit")
+        elevator_max_rad: float = _angle(25.0 * DEG, "upper elevator limit")
+
+        def __post_init__(self) -> None:
+            validate(
+                self,
+                "altitude hold",
+                ordered("theta_min_rad", "theta_max_rad"),
+                ordered("elevator_min_rad", "elevator_max_rad"),
+            )
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else AltitudeHold.Params()
@@ -199,12 +232,25 @@ class AirspeedHold:
 
     @dataclass(frozen=True)
     class Params:
-        kp_per_mps: float = 0.1  # throttle per m/s of airspeed error
-        ki_per_m: float = 0.05  # throttle per (m/s * s)
-        throttle_trim: float = 0.5
-        throttle_min: float = 0.0
-        throttle_max: float = 1.0
-        anti_windup: bool = True  # False: plain integrator (for comparison only)
+        """Gains, throttle range and trim of the airspeed hold."""
+
+        kp_per_mps: float = param(
+            0.1, "1/(m/s)", "throttle per m/s of airspeed error", ge=0.0, le=10.0
+        )
+        ki_per_m: float = param(
+            0.05, "1/m", "throttle per (m/s * s) of airspeed error", ge=0.0, le=10.0
+        )
+        throttle_trim: float = param(
+            0.5, "-", "throttle of the trim (from the plant's trim)", ge=0.0, le=1.0
+        )
+        throttle_min: float = param(0.0, "-", "lowest throttle command", ge=0.0, le=1.0)
+        throttle_max: float = param(1.0, "-", "highest throttle command", ge=0.0, le=1.0)
+        anti_windup: bool = param(
+            True, "-", "conditional integration (false: plain integrator, for comparison only)"
+        )
+
+        def __post_init__(self) -> None:
+            validate(self, "airspeed hold", ordered("throttle_min", "throttle_max"))
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else AirspeedHold.Params()
@@ -266,13 +312,22 @@ class YawDamper:
 
     @dataclass(frozen=True)
     class Params:
-        k_r_s: float = 0.25  # rad of rudder per rad/s of washed-out yaw rate
-        washout_tau_s: float = 1.0
-        k_tc_s: float = 0.1  # rad of rudder per rad/s of (r - r_ref)
-        rudder_trim_rad: float = 0.0
-        rudder_max_rad: float = 20.0 * DEG
-        v_min_mps: float = 10.0  # floor on V in r_ref
-        g_mps2: float = G_MPS2
+        """Gains and limits of the yaw damper and turn coordinator (SI)."""
+
+        k_r_s: float = param(
+            0.25, "s", "rudder (rad) per rad/s of washed-out yaw rate", ge=0.0, le=10.0
+        )
+        washout_tau_s: float = param(1.0, "s", "washout time constant", gt=0.0, le=100.0)
+        k_tc_s: float = param(0.1, "s", "rudder (rad) per rad/s of (r - r_ref)", ge=0.0, le=10.0)
+        rudder_trim_rad: float = _angle(0.0, "rudder of the trim (from the plant's trim)")
+        rudder_max_rad: float = param(
+            20.0 * DEG, "rad", "rudder limit (+-)", gt=0.0, le=SURFACE_TRAVEL_RAD
+        )
+        v_min_mps: float = param(10.0, "m/s", "floor on V in r_ref", gt=0.0, le=100.0)
+        g_mps2: float = param(G_MPS2, "m/s^2", "gravity in r_ref = g sin(phi) / V", gt=0.0, le=20.0)
+
+        def __post_init__(self) -> None:
+            validate(self, "yaw damper")
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else YawDamper.Params()

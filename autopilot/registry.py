@@ -9,8 +9,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from autopilot.base import RollAutopilot, replace_params
+from autopilot.base import RollAutopilot
 from autopilot.roll import LeadLagAutopilot, SMC1Autopilot, STAAutopilot
+from core.params import apply_overrides
 
 _BUILTIN: dict[str, type] = {
     LeadLagAutopilot.name: LeadLagAutopilot,
@@ -39,8 +40,15 @@ def roll_params_class(name: str) -> type:
 def make_roll_autopilot(name: str, overrides: Mapping[str, Any] | None = None) -> RollAutopilot:
     """Build a roll autopilot by name with the thesis's defaults, replacing the given parameters.
 
-    Unknown names or parameter names raise ``KeyError`` listing the valid ones.
+    Unknown names raise ``KeyError`` listing the valid ones; ``overrides`` go through
+    :func:`core.params.apply_overrides` (unknown parameter: :class:`core.params.UnknownParamError`,
+    a ``KeyError``; bad value: :class:`core.params.ParamError`, a ``ValueError``).
     """
     cls = roll_class(name)
-    params = replace_params(cls.Params(), overrides, f"roll autopilot {name!r}")
+    params = apply_overrides(cls.Params(), overrides, what(name))
     return cls(params)
+
+
+def what(name: str) -> str:
+    """How errors name a roll autopilot's parameters: ``roll autopilot 'sta'``."""
+    return f"roll autopilot {name!r}"

@@ -27,17 +27,33 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from autopilot.base import RollInput, RollOutput, check_finite
+from core import thesis
 from core.constants import RAD_PER_DEG
+from core.params import param, validate
 
 DEG = RAD_PER_DEG
 
 # Roll control power per dynamic-pressure-free unit: a_1delta = KB * V^2 (1/(m rad)).
 # From (B.31)-(B.32): k_s = 320.76 at V_min = 30 m/s and K_S = 487.9116 at V_max = 37 m/s give
 # rho S b (C3 Cl_da + C4 Cn_da) / 2 = 320.76 / 30^2 = 487.9116 / 37^2 = 0.35640 1/(m rad).
-KB_THESIS = 320.76 / 30.0**2
+KB_THESIS = thesis.ROLL_POWER_PER_M
+
+SERVO_TRAVEL_RAD = 50.0 * DEG
+"""Travel of the HS5645MG servo (Appendix A, Table A.2): the largest aileron limit a roll
+autopilot may be given."""
+
+
+def _delta_a_max_param() -> Any:
+    return param(
+        5.0 * DEG,
+        "rad",
+        "limit of the aileron command (the thesis's 5 deg, Appendix B, section 5.2.2.1)",
+        gt=0.0,
+        le=SERVO_TRAVEL_RAD,
+    )
 
 
 def _check(inp: RollInput, who: str) -> None:
@@ -95,13 +111,28 @@ class LeadLagAutopilot:
     class Params:
         """Coefficients of (4.4) (rad/s for poles/zeros) and the output limit (rad)."""
 
-        lead_num_s: float = 2.646  # s-coefficient of the lead numerator (rad/rad * s)
-        lead_num_0: float = 20.0  # constant of the lead numerator (rad/rad * 1/s)
-        lead_pole_radps: float = 52.92
-        lag_zero_radps: float = 1.0
-        lag_pole_radps: float = 0.1
-        gain: float = 1.0  # dimensionless scale on K(s)
-        delta_a_max_rad: float = 5.0 * DEG
+        lead_num_s: float = param(
+            2.646,
+            "s",
+            "s-coefficient of the lead numerator (rad of aileron per rad, times s)",
+            ge=0.0,
+            le=100.0,
+        )
+        lead_num_0: float = param(
+            20.0,
+            "1/s",
+            "constant of the lead numerator (rad of aileron per rad, per s)",
+            ge=0.0,
+            le=1000.0,
+        )
+        lead_pole_radps: float = param(52.92, "rad/s", "pole of the lead section", gt=0.0, le=1e4)
+        lag_zero_radps: float = param(1.0, "rad/s", "zero of the lag section", gt=0.0, le=1e3)
+        lag_pole_radps: float = param(0.1, "rad/s", "pole of the lag section", gt=0.0, le=1e3)
+        gain: float = param(1.0, "-", "scale on K(s) (1: the thesis's (4.4))", ge=0.0, le=100.0)
+        delta_a_max_rad: float = _delta_a_max_param()
+
+        def __post_init__(self) -> None:
+            validate(self, "roll autopilot 'lead_lag'")
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else LeadLagAutopilot.Params()
@@ -170,14 +201,31 @@ class SMC1Autopilot:
 
     @dataclass(frozen=True)
     class Params:
-        c_s: float = 5.0  # 1/s, Appendix B (C_s = 5)
-        k_rad: float = 2.0 * DEG  # switching gain (rad of aileron)
-        eps_radps: float = 0.05  # boundary layer on s_a (rad/s)
-        kb_per_m_rad: float = KB_THESIS  # a_1delta / V^2 (1/(m rad)), (B.31)-(B.32)
-        clp_over_clda: float = -0.5858 / 0.3707  # Table B.1
-        span_m: float = 2.0  # wing span b (m) in the damping term b/(2V)
-        v_min_mps: float = 15.0  # floor on V in a_1delta (m/s)
-        delta_a_max_rad: float = 5.0 * DEG
+        """Parameters of (B.8)-(B.18) (SI)."""
+
+        c_s: float = param(5.0, "1/s", "sliding-surface slope C_s, Appendix B", gt=0.0, le=100.0)
+        k_rad: float = param(
+            2.0 * DEG, "rad", "switching gain (rad of aileron)", ge=0.0, le=SERVO_TRAVEL_RAD
+        )
+        eps_radps: float = param(
+            0.05, "rad/s", "boundary layer on s_a (0: pure sign)", ge=0.0, le=100.0
+        )
+        roll_power_per_m: float = param(
+            KB_THESIS, "1/(m rad)", "a_1delta / V^2, (B.31)-(B.32)", gt=0.0, le=10.0
+        )
+        clp_over_clda: float = param(
+            -0.5858 / 0.3707,
+            "-",
+            "roll damping over aileron power, Cl_p / Cl_da (Table B.1)",
+            ge=-100.0,
+            le=0.0,
+        )
+        span_m: float = param(2.0, "m", "wing span b in the damping term b/(2V)", gt=0.0, le=20.0)
+        v_min_mps: float = param(15.0, "m/s", "floor on V in a_1delta", gt=0.0, le=100.0)
+        delta_a_max_rad: float = _delta_a_max_param()
+
+        def __post_init__(self) -> None:
+            validate(self, "roll autopilot 'smc1'")
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else SMC1Autopilot.Params()
@@ -190,7 +238,7 @@ class SMC1Autopilot:
         p = self.params
         v = max(inp.airspeed_mps, p.v_min_mps)
         s = p.c_s * (inp.phi_rad - inp.phi_ref_rad) + inp.p_radps  # (B.8)
-        a1 = p.kb_per_m_rad * v * v  # (B.14)
+        a1 = p.roll_power_per_m * v * v  # (B.14)
         eta_p = a1 * p.clp_over_clda * p.span_m / (2.0 * v) * inp.p_radps  # (B.15), p-term
         raw = (-p.c_s * inp.p_radps - eta_p) / a1 - p.k_rad * _smooth_sign(s, p.eps_radps)
         out, saturated = _clamp(raw, p.delta_a_max_rad)  # (B.18) then the +-5 deg limit
@@ -220,13 +268,44 @@ class STAAutopilot:
 
     @dataclass(frozen=True)
     class Params:
-        c_s: float = 10.0  # 1/s, Table 5.2
-        lam: float = 3.0 * DEG  # rad / (rad/s)^gamma, Table 5.2 (3 deg)
-        gamma: float = 0.65  # Table 5.2
-        k: float = 0.5 * DEG  # rad/s, Table 5.2 (0.5 deg/s)
-        eps: float = 0.5  # rad/s, Table 5.2 (eps_3)
-        u_s_rad: float = 5.0 * DEG  # U_S of (2.37)
-        delta_a_max_rad: float = 5.0 * DEG
+        """Parameters of (B.27)-(B.30), (5.30), (2.37) (SI; Table 5.2, see the class docstring)."""
+
+        c_s: float = param(10.0, "1/s", "sliding-surface slope C_s, Table 5.2", gt=0.0, le=100.0)
+        lam: float = param(
+            3.0 * DEG,
+            "rad/(rad/s)^gamma",
+            "gain lambda, Table 5.2 (3 deg of aileron)",
+            ge=0.0,
+            le=10.0,
+        )
+        gamma: float = param(
+            0.65, "-", "exponent of |s_a|, Table 5.2; 0 < gamma < 1 (2.37)", gt=0.0, lt=1.0
+        )
+        k: float = param(
+            0.5 * DEG,
+            "rad/s",
+            "integral gain K, Table 5.2 (0.5 deg/s of aileron)",
+            ge=0.0,
+            le=10.0,
+        )
+        eps: float = param(
+            0.5,
+            "rad/s",
+            "boundary layer eps_3 on s_a, Table 5.2 (0: pure sign)",
+            ge=0.0,
+            le=100.0,
+        )
+        u_s_rad: float = param(
+            5.0 * DEG,
+            "rad",
+            "bound U_S of the integrator law (2.37)",
+            gt=0.0,
+            le=SERVO_TRAVEL_RAD,
+        )
+        delta_a_max_rad: float = _delta_a_max_param()
+
+        def __post_init__(self) -> None:
+            validate(self, "roll autopilot 'sta'")
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else STAAutopilot.Params()

@@ -22,6 +22,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
+from core.params import ordered, param
+
 NAN = float("nan")
 
 
@@ -132,27 +134,32 @@ def wrap_sliding(angle_rad: float) -> float:
     return math.remainder(angle_rad, 2.0 * math.pi)
 
 
-def check_params(
-    law: str, params: Any, positive: tuple[str, ...] = (), nonnegative: tuple[str, ...] = ()
-) -> None:
-    """Validate a law's Params: every float finite, the named fields > 0 or >= 0,
-    0 < phi_max_rad < pi/2 and 0 < v_min_mps <= v_max_mps where present. Raises ``ValueError``
-    naming the law and the field (the scenario loader reports it under the key)."""
-    values = vars(params)
-    for name, value in values.items():
-        if isinstance(value, float) and not math.isfinite(value):
-            raise ValueError(f"guidance law {law!r}: parameter {name}={value!r} is not finite")
-    for name in positive:
-        if not values[name] > 0.0:
-            raise ValueError(f"guidance law {law!r}: {name} must be > 0, got {values[name]!r}")
-    for name in nonnegative:
-        if not values[name] >= 0.0:
-            raise ValueError(f"guidance law {law!r}: {name} must be >= 0, got {values[name]!r}")
-    phi_max = values.get("phi_max_rad")
-    if phi_max is not None and not 0.0 < phi_max < math.pi / 2.0:
-        raise ValueError(f"guidance law {law!r}: phi_max_rad must be in (0, pi/2), got {phi_max!r}")
-    v_min, v_max = values.get("v_min_mps"), values.get("v_max_mps")
-    if v_min is not None and v_max is not None and not 0.0 < v_min <= v_max:
-        raise ValueError(
-            f"guidance law {law!r}: need 0 < v_min_mps <= v_max_mps, got {v_min!r}, {v_max!r}"
-        )
+# --------------------------------------------------------------------------------------------
+# Params fields several laws share (declared once: unit, range, description; core.params)
+# --------------------------------------------------------------------------------------------
+
+
+def phi_max_param(doc: str = "roll reference bound") -> Any:
+    """The roll reference bound phi_max (rad), default pi/4 = 45 deg, in (0, pi/2)."""
+    return param(math.pi / 4.0, "rad", doc, gt=0.0, lt=math.pi / 2.0)
+
+
+def v_min_param(doc: str = "envelope minimum ground speed of the design, (2.43)") -> Any:
+    """Lower end of the ground-speed envelope (m/s) the design checker evaluates, 28 m/s."""
+    return param(28.0, "m/s", doc, gt=0.0, le=100.0)
+
+
+def v_max_param(doc: str = "envelope maximum ground speed of the design, (2.43)") -> Any:
+    """Upper end of the ground-speed envelope (m/s) the design checker evaluates, 38 m/s."""
+    return param(38.0, "m/s", doc, gt=0.0, le=100.0)
+
+
+def v_uncertainty_param(
+    doc: str = "design-check only: relative ground-speed uncertainty, (3.17)",
+) -> Any:
+    """Relative ground-speed uncertainty |V~ - V| / V of the design (0.1), in [0, 1)."""
+    return param(0.1, "-", doc, ge=0.0, lt=1.0)
+
+
+ENVELOPE = ordered("v_min_mps", "v_max_mps")
+"""Cross-field rule of every law with a speed envelope: v_min_mps <= v_max_mps."""

@@ -30,34 +30,15 @@ Pure Python + math.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import ClassVar
 
 from core.angles import wrap_pi
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, sat
+from core.params import param, validate
+from guidance.base import GuidanceInput, GuidanceOutput, phi_max_param, sat
 
 _SIN_45 = math.sqrt(0.5)
-
-
-def _require(condition: bool, law: str, message: str) -> None:
-    if not condition:
-        raise ValueError(f"guidance law {law!r}: {message}")
-
-
-def _check_finite_params(law: str, params: object) -> None:
-    for f in fields(params):  # type: ignore[arg-type]
-        value = getattr(params, f.name)
-        if isinstance(value, float):
-            _require(math.isfinite(value), law, f"parameter {f.name}={value!r} is not finite")
-
-
-def _check_phi_max(law: str, phi_max_rad: float) -> None:
-    _require(
-        0.0 < phi_max_rad < math.pi / 2.0,
-        law,
-        f"phi_max_rad must be in (0, pi/2), got {phi_max_rad!r}",
-    )
 
 
 class PDLaw:
@@ -74,35 +55,47 @@ class PDLaw:
     class Params:
         """PD baseline parameters (SI)."""
 
-        omega_n_radps: float = 0.5
-        """Natural frequency of the linearised cross-track loop (rad/s)."""
-        zeta: float = 1.0
-        """Damping ratio of the linearised cross-track loop (dimensionless)."""
-        chi_cap_rad: float = math.pi / 4.0
-        """Intercept course of the steady approach far from the path (rad), sets y_lim(V)."""
-        k_i_1pm_s: float = 0.0005
-        """Integral gain K_i on the integral of y (1/(m s), adds to u = tan(phi_ref))."""
-        y_int_m: float = 20.0
-        """The integrator runs only while |y| < y_int_m (m); it holds its value outside."""
-        i_limit_rad: float = math.radians(10.0)
-        """Bound of the integral contribution: |K_i I| <= tan(i_limit_rad) (rad)."""
-        k_ff: float = 1.0
-        """Curvature feed-forward weight on (V/g) chi_R_dot (dimensionless; 0: pure Fig. 1.2)."""
-        phi_max_rad: float = math.pi / 4.0
-        """Roll reference bound (rad)."""
+        omega_n_radps: float = param(
+            0.5, "rad/s", "natural frequency of the linearised cross-track loop", gt=0.0, le=10.0
+        )
+        zeta: float = param(
+            1.0, "-", "damping ratio of the linearised cross-track loop", gt=0.0, le=10.0
+        )
+        chi_cap_rad: float = param(
+            math.pi / 4.0,
+            "rad",
+            "intercept course of the steady approach far from the path, sets y_lim(V)",
+            gt=0.0,
+            lt=math.pi / 2.0,
+        )
+        k_i_1pm_s: float = param(
+            0.0005,
+            "1/(m s)",
+            "integral gain K_i on the integral of y (adds to u = tan(phi_ref))",
+            ge=0.0,
+            le=1.0,
+        )
+        y_int_m: float = param(
+            20.0, "m", "the integrator runs only while |y| < y_int_m", ge=0.0, le=1e4
+        )
+        i_limit_rad: float = param(
+            math.radians(10.0),
+            "rad",
+            "bound of the integral contribution: |K_i I| <= tan(i_limit_rad)",
+            ge=0.0,
+            lt=math.pi / 2.0,
+        )
+        k_ff: float = param(
+            1.0,
+            "-",
+            "curvature feed-forward weight on (V/g) chi_R_dot (0: pure Fig. 1.2)",
+            ge=0.0,
+            le=2.0,
+        )
+        phi_max_rad: float = phi_max_param()
 
         def __post_init__(self) -> None:
-            law = "pd"
-            _check_finite_params(law, self)
-            _require(self.omega_n_radps > 0.0, law, "omega_n_radps must be > 0")
-            _require(self.zeta > 0.0, law, "zeta must be > 0")
-            _require(
-                0.0 < self.chi_cap_rad < math.pi / 2.0, law, "chi_cap_rad must be in (0, pi/2)"
-            )
-            _require(self.k_i_1pm_s >= 0.0, law, "k_i_1pm_s must be >= 0")
-            _require(self.y_int_m >= 0.0, law, "y_int_m must be >= 0")
-            _require(0.0 <= self.i_limit_rad < math.pi / 2.0, law, "i_limit_rad in [0, pi/2)")
-            _check_phi_max(law, self.phi_max_rad)
+            validate(self, "guidance law 'pd'")
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else self.Params()
@@ -187,34 +180,49 @@ class L1Law:
     class Params:
         """L1 parameters (SI)."""
 
-        period_s: float = 12.0
-        """L1 period T (s). ArduPilot's default is 17 s; 12 s suits this 1.2 m airframe."""
-        damping: float = 0.75
-        """L1 damping zeta (dimensionless), ArduPilot default."""
-        xtrack_i_gain: float = 0.02
-        """Cross-track integrator gain (1/s), ArduPilot default; 0 disables it."""
-        xtrack_i_limit_rad: float = 0.1
-        """Integrator bound (rad), ArduPilot's 0.1 rad."""
-        xtrack_i_band_rad: float = math.radians(5.0)
-        """The integrator runs only while |Nu1| is below this (rad), ArduPilot's 5 deg."""
-        capture_rad: float = math.pi / 4.0
-        """Limit of Nu1 (rad): ArduPilot's 45 deg capture angle (sin = 0.7071)."""
-        l1_min_m: float = 0.1
-        """Lower bound of the L1 distance (m), as ArduPilot's MAX(L1, 0.1)."""
-        phi_max_rad: float = math.pi / 4.0
-        """Roll reference bound (rad)."""
+        period_s: float = param(
+            12.0,
+            "s",
+            "L1 period T; ArduPilot's default is 17 s, 12 s suits this 1.2 m airframe",
+            gt=0.0,
+            le=100.0,
+        )
+        damping: float = param(0.75, "-", "L1 damping zeta, ArduPilot default", gt=0.0, le=5.0)
+        xtrack_i_gain: float = param(
+            0.02,
+            "1/s",
+            "cross-track integrator gain, ArduPilot default; 0 disables it",
+            ge=0.0,
+            le=1.0,
+        )
+        xtrack_i_limit_rad: float = param(
+            0.1, "rad", "integrator bound, ArduPilot's 0.1 rad", ge=0.0, le=math.pi / 2.0
+        )
+        xtrack_i_band_rad: float = param(
+            math.radians(5.0),
+            "rad",
+            "the integrator runs only while |Nu1| is below this, ArduPilot's 5 deg",
+            ge=0.0,
+            le=math.pi / 2.0,
+        )
+        capture_rad: float = param(
+            math.pi / 4.0,
+            "rad",
+            "limit of Nu1: ArduPilot's 45 deg capture angle",
+            gt=0.0,
+            le=math.pi / 2.0,
+        )
+        l1_min_m: float = param(
+            0.1,
+            "m",
+            "lower bound of the L1 distance, as ArduPilot's MAX(L1, 0.1)",
+            gt=0.0,
+            le=1000.0,
+        )
+        phi_max_rad: float = phi_max_param()
 
         def __post_init__(self) -> None:
-            law = "l1"
-            _check_finite_params(law, self)
-            _require(self.period_s > 0.0, law, "period_s must be > 0")
-            _require(self.damping > 0.0, law, "damping must be > 0")
-            _require(self.xtrack_i_gain >= 0.0, law, "xtrack_i_gain must be >= 0")
-            _require(self.xtrack_i_limit_rad >= 0.0, law, "xtrack_i_limit_rad must be >= 0")
-            _require(self.xtrack_i_band_rad >= 0.0, law, "xtrack_i_band_rad must be >= 0")
-            _require(0.0 < self.capture_rad <= math.pi / 2.0, law, "capture_rad in (0, pi/2]")
-            _require(self.l1_min_m > 0.0, law, "l1_min_m must be > 0")
-            _check_phi_max(law, self.phi_max_rad)
+            validate(self, "guidance law 'l1'")
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else self.Params()

@@ -9,16 +9,22 @@ module evaluates them for a parameter set and returns a frozen :class:`DesignRep
 * ``sigma_z``: the same two bounds derived for (3.48) the way (3.16)-(3.24) are derived;
 * ``rta``: K_R (4.16), k_r (4.17), C = max |a(t, x)| of (4.11), then (2.30)-(2.32) and (4.15);
 * ``pigc``: K_R (5.14), k_r (5.15), C = max |a(t, x)| of (5.8), then (2.30)-(2.32);
-* ``manifold3d``: (6.22) (in its general form (6.21)) and (6.3);
-* ``sta`` (roll autopilot, Appendix B): k_s, K_S (B.31)-(B.32), (2.39)/(5.26), C (2.40),
-  (2.41), (2.42).
+* ``manifold3d``: (6.22) (in its general form (6.21)) and (6.3).
+
+The super-twisting roll autopilot's conditions (Appendix B) are checked by
+``autopilot/design.py``; both return the records of ``core/design.py``, and
+``yak54sim check-design`` dispatches to both.
 
 Where the thesis prints a number its own formula does not give (K_R and k_r in sections 4.2.2
 and 5.2.1.1, for example) the report lists both in ``discrepancies`` and also evaluates the
-conditions with the printed numbers as informational (non-gating) rows.
+conditions with the printed numbers (``core/thesis.py``) as informational (non-gating) rows.
 
-Pure Python + numpy: no file, no simulator. Units are SI and radians throughout; gains carry
-the units of their law's Params (see docs/equations.md).
+Parameters and the checker's own options are frozen Params dataclasses; overrides go through
+:func:`core.params.apply_overrides_many`, the pipeline every command uses, so a key is accepted
+or rejected here exactly as by the law registry and the scenario schema.
+
+Pure Python + numpy: no file, no simulator, no autopilot. Units are SI and radians throughout;
+gains carry the units of their law's Params (see docs/equations.md).
 """
 
 from __future__ import annotations
@@ -27,14 +33,25 @@ import dataclasses
 import functools
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from core import thesis
 from core.constants import G_MPS2
+from core.design import (
+    Bound,
+    Condition,
+    DesignInputError,
+    DesignReport,
+    Discrepancy,
+    GainRange,
+    allowed_ranges,
+)
+from core.params import ParamError, apply_overrides_many, param, validate
 from guidance.registry import names as registered_names
-from guidance.registry import params_class
+from guidance.registry import params_class, what
 
 __all__ = [
     "Bound",
@@ -42,7 +59,10 @@ __all__ = [
     "DesignInputError",
     "DesignReport",
     "Discrepancy",
+    "FosmcOptions",
     "GainRange",
+    "Manifold3DOptions",
+    "TwistingOptions",
     "check",
     "laws",
 ]
@@ -50,148 +70,61 @@ __all__ = [
 _INF = math.inf
 
 
-class DesignInputError(ValueError):
-    """Unknown law, unknown parameter or a value that cannot be used (CLI exit code 2)."""
+# --------------------------------------------------------------------------------------------
+# the checker's own options (Params dataclasses like the laws': unit, range, description)
+# --------------------------------------------------------------------------------------------
+
+
+def _y_max_param() -> Any:
+    return param(
+        3000.0,
+        "m",
+        "half-width of the cross-track grid the design terms are maximised over",
+        gt=0.0,
+        le=1e5,
+    )
 
 
 @dataclass(frozen=True)
-class Bound:
-    """A derived constant of the design (e.g. K_R in 1/s^2), with the equation it comes from."""
+class FosmcOptions:
+    """Options of the FOSMC checks (sigma_z, sigma_p, sigma_c)."""
 
-    name: str
-    value: float
-    unit: str
-    equation: str
-    note: str = ""
+    y_max_m: float = _y_max_param()
 
-
-@dataclass(frozen=True)
-class Condition:
-    """One inequality ``lhs relation rhs``; ``gating`` conditions decide pass/fail."""
-
-    equation: str
-    description: str
-    lhs: float
-    relation: str
-    rhs: float
-    passed: bool
-    gating: bool = True
-    note: str = ""
+    def __post_init__(self) -> None:
+        validate(self, "check-design options")
 
 
 @dataclass(frozen=True)
-class GainRange:
-    """Admissible interval (low, high) of one gain given the others (open unless noted)."""
+class TwistingOptions:
+    """Options of the real-twisting checks (rta, pigc)."""
 
-    name: str
-    low: float
-    high: float
-    unit: str
-    equation: str
-    note: str = ""
+    c_bound: float | None = param(
+        None,
+        "rad/s^2",
+        "impose C of (2.31)-(2.32) (null: max |a(t,x)| computed over c_region)",
+        ge=0.0,
+        le=1e6,
+    )
+    c_region: str = param(
+        "envelope",
+        "-",
+        "where C = max |a| is searched: envelope (y, chi_E, |phi| <= phi_max, V) or sliding "
+        "(the 2-sliding set s = s_dot = 0)",
+        choices=("envelope", "sliding"),
+    )
+    y_max_m: float = _y_max_param()
 
-    @property
-    def feasible(self) -> bool:
-        return self.low < self.high
-
-
-@dataclass(frozen=True)
-class Discrepancy:
-    """A number printed in the thesis that differs from what its own formula gives."""
-
-    quantity: str
-    printed: float
-    computed: float
-    where: str
-    note: str = ""
+    def __post_init__(self) -> None:
+        validate(self, "check-design options")
 
 
 @dataclass(frozen=True)
-class DesignReport:
-    """Result of :func:`check` for one law and parameter set."""
+class Manifold3DOptions:
+    """The manifold3d check has no options of its own."""
 
-    law: str
-    params: tuple[tuple[str, Any], ...]
-    options: tuple[tuple[str, Any], ...]
-    bounds: tuple[Bound, ...]
-    conditions: tuple[Condition, ...]
-    ranges: tuple[GainRange, ...] = ()
-    discrepancies: tuple[Discrepancy, ...] = ()
-    notes: tuple[str, ...] = field(default=())
-
-    @property
-    def passed(self) -> bool:
-        """True when every gating condition holds."""
-        return all(c.passed for c in self.conditions if c.gating)
-
-    def bound(self, name: str) -> float:
-        """Value of the derived constant ``name`` (KeyError if absent)."""
-        for b in self.bounds:
-            if b.name == name:
-                return b.value
-        raise KeyError(f"no bound {name!r} in the {self.law} report")
-
-    def condition(self, equation: str, gating: bool = True) -> Condition:
-        """First condition with this equation label (gating ones by default)."""
-        for c in self.conditions:
-            if c.equation == equation and c.gating == gating:
-                return c
-        raise KeyError(f"no condition {equation!r} (gating={gating}) in the {self.law} report")
-
-    def gain_range(self, name: str) -> GainRange:
-        for r in self.ranges:
-            if r.name == name:
-                return r
-        raise KeyError(f"no gain range {name!r} in the {self.law} report")
-
-    def format(self) -> str:
-        """Human-readable report (what ``check-design`` prints)."""
-        lines = [f"design conditions for {self.law!r}: {'PASS' if self.passed else 'FAIL'}"]
-        lines.append("parameters:")
-        for k, v in self.params:
-            lines.append(f"  {k} = {_fmt(v)}")
-        if self.options:
-            lines.append("checker options:")
-            for k, v in self.options:
-                lines.append(f"  {k} = {_fmt(v)}")
-        lines.append("bounds:")
-        for b in self.bounds:
-            note = f"  [{b.note}]" if b.note else ""
-            lines.append(f"  {b.name} = {b.value:.6g} {b.unit}  ({b.equation}){note}")
-        lines.append("conditions:")
-        for c in self.conditions:
-            tag = "pass" if c.passed else "FAIL"
-            if not c.gating:
-                tag = f"info: {tag}"
-            note = f"  [{c.note}]" if c.note else ""
-            lines.append(
-                f"  {c.equation:<14} {c.description}: {c.lhs:.6g} {c.relation} {c.rhs:.6g}"
-                f"  -> {tag}{note}"
-            )
-        if self.ranges:
-            lines.append("admissible gain ranges (others held at their values):")
-            for r in self.ranges:
-                state = "" if r.feasible else "  EMPTY"
-                note = f"  [{r.note}]" if r.note else ""
-                interval = f"({r.low:.6g}, {r.high:.6g}) {r.unit}"
-                lines.append(f"  {r.name} in {interval}  ({r.equation}){state}{note}")
-        if self.discrepancies:
-            lines.append("thesis printed values that differ from its formulas:")
-            for d in self.discrepancies:
-                note = f"  [{d.note}]" if d.note else ""
-                lines.append(
-                    f"  {d.quantity}: printed {d.printed:.6g}, formula gives {d.computed:.6g}"
-                    f"  ({d.where}){note}"
-                )
-        for n in self.notes:
-            lines.append(f"note: {n}")
-        return "\n".join(lines)
-
-
-def _fmt(v: Any) -> str:
-    if isinstance(v, float):
-        return f"{v:.6g}"
-    return str(v)
+    def __post_init__(self) -> None:
+        validate(self, "check-design options")
 
 
 # --------------------------------------------------------------------------------------------
@@ -199,62 +132,24 @@ def _fmt(v: Any) -> str:
 # --------------------------------------------------------------------------------------------
 
 
-def _coerce(name: str, default: Any, value: Any) -> Any:
-    """Convert an override (maybe a CLI string) to the type of the default."""
-    if isinstance(default, bool):
-        if isinstance(value, bool):
-            return value
-        text = str(value).strip().lower()
-        if text in ("1", "true", "yes", "on"):
-            return True
-        if text in ("0", "false", "no", "off"):
-            return False
-        raise DesignInputError(f"parameter {name}: {value!r} is not a boolean")
-    if isinstance(default, (int, float)):
-        try:
-            out = float(value)
-        except (TypeError, ValueError):
-            raise DesignInputError(f"parameter {name}: {value!r} is not a number") from None
-        if not math.isfinite(out):
-            raise DesignInputError(f"parameter {name}: {value!r} is not finite")
-        return out
-    if isinstance(default, str):
-        return str(value)
-    return value
-
-
-def _split(
-    params_default: Any,
-    options_default: Mapping[str, Any],
-    overrides: Mapping[str, Any] | None,
-    law: str,
-) -> tuple[Any, dict[str, Any]]:
-    """Apply overrides to the law's Params and to the checker's own options."""
-    fields = {f.name: getattr(params_default, f.name) for f in dataclasses.fields(params_default)}
-    options = dict(options_default)
-    changes: dict[str, Any] = {}
-    for key, value in (overrides or {}).items():
-        for unit_deg, unit_rad in (("_degps", "_radps"), ("_deg", "_rad")):
-            base = key[: -len(unit_deg)]
-            if key.endswith(unit_deg) and base + unit_rad in fields:
-                # degrees at the boundary (house style): r1_deg=35 sets r1_rad
-                key = base + unit_rad
-                value = math.radians(_coerce(key, 0.0, value))
-                break
-        if key in fields:
-            changes[key] = _coerce(key, fields[key], value)
-        elif key in options:
-            options[key] = _coerce(key, options_default[key], value)
-        else:
-            valid = sorted(set(fields) | set(options))
-            raise DesignInputError(
-                f"law {law!r} has no parameter {key!r}; valid: {', '.join(valid)}"
-            )
+def _split(law: str, options: Any, overrides: Mapping[str, Any] | None) -> tuple[Any, Any]:
+    """The law's Params and the checker's options with ``overrides`` applied (one pipeline:
+    core.params); bad input raises :class:`DesignInputError` with the pipeline's message."""
     try:
-        params = dataclasses.replace(params_default, **changes)
-    except (TypeError, ValueError) as exc:  # a Params __post_init__ may validate
-        raise DesignInputError(f"law {law!r}: {exc}") from None
-    return params, options
+        params, opts = apply_overrides_many((params_class(law)(), options), overrides, what(law))
+    except ParamError as exc:
+        raise DesignInputError(str(exc)) from None
+    return params, opts
+
+
+def _report(law: str, p: Any, opt: Any, **kwargs: Any) -> DesignReport:
+    return DesignReport(
+        law=law,
+        params=_params_items(p),
+        options=_params_items(opt),
+        allowed=allowed_ranges(type(p), type(opt)),
+        **kwargs,
+    )
 
 
 def _params_items(params: Any) -> tuple[tuple[str, Any], ...]:
@@ -262,15 +157,12 @@ def _params_items(params: Any) -> tuple[tuple[str, Any], ...]:
 
 
 def _v_grid(v_min: float, v_max: float, n: int = 11) -> np.ndarray:
-    if not (0.0 < v_min <= v_max):
-        raise DesignInputError(f"need 0 < v_min_mps <= v_max_mps, got {v_min}, {v_max}")
+    """n speeds over the envelope (0 < v_min <= v_max: checked by the Params)."""
     return np.linspace(v_min, v_max, n)
 
 
 def _y_grid(y_max: float, n: int = 801) -> np.ndarray:
     """Symmetric grid on [-y_max, y_max], dense near y = 0 (sinh spacing), includes 0."""
-    if not y_max > 0.0:
-        raise DesignInputError(f"y_max_m must be > 0, got {y_max}")
     t = np.linspace(-1.0, 1.0, n)
     k = 4.0
     return y_max * np.sinh(k * t) / math.sinh(k)
@@ -279,8 +171,6 @@ def _y_grid(y_max: float, n: int = 801) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 # FOSMC laws, Chapter 3
 # --------------------------------------------------------------------------------------------
-
-_FOSMC_OPTIONS: dict[str, Any] = {"y_max_m": 3000.0}
 
 
 def _fosmc(
@@ -304,19 +194,17 @@ def _fosmc(
     high_form: "factor_all" ((3.24): (tan phi_max - max term) * (s+eps)/s) or "factor_term"
     ((3.47) as printed: tan phi_max - max term * (s+eps)/s).
     """
-    p, opt = _split(params_class(law)(), _FOSMC_OPTIONS, overrides, law)
+    p, opt = _split(law, FosmcOptions(), overrides)
     k = getattr(p, k_name)
     eps = getattr(p, eps_name)
     smin = getattr(p, smin_name)
-    if smin <= 0.0:
-        raise DesignInputError(f"{smin_name} must be > 0")
     u = p.v_uncertainty
     v = _v_grid(p.v_min_mps, p.v_max_mps)
     factor = (abs(smin) + eps) / abs(smin)  # boundary-layer gain loss at sigma_min
     dv2 = (1.0 + u) ** 2 - 1.0  # |V~^2 - V^2| / V^2 for |V~ - V| <= u V (3.17): 0.21 at u = 0.1
     k_low_v = dv2 * slope0(p) * v**2 / G_MPS2 * factor  # (3.16) at |sin chi_E| = 1, y = 0
     k_low = float(k_low_v.max())
-    y = _y_grid(opt["y_max_m"])
+    y = _y_grid(opt.y_max_m)
     term = float(np.max(eq_lhs(p, y[:, None], v[None, :])))
     tan_max = math.tan(p.phi_max_rad)
     if high_form == "factor_all":
@@ -362,15 +250,7 @@ def _fosmc(
         f"(3.17): |V~ - V| <= {u:g} V, so |V~^2 - V^2| <= {dv2:.4g} V^2 "
         "(the thesis's 0.42 in (3.18) is 2 x 0.21 for 10 %).",
     )
-    return DesignReport(
-        law=law,
-        params=_params_items(p),
-        options=tuple(opt.items()),
-        bounds=bounds,
-        conditions=conds,
-        ranges=ranges,
-        notes=notes,
-    )
+    return _report(law, p, opt, bounds=bounds, conditions=conds, ranges=ranges, notes=notes)
 
 
 def _check_sigma_p(overrides: Mapping[str, Any] | None) -> DesignReport:
@@ -459,12 +339,6 @@ def _check_sigma_z(overrides: Mapping[str, Any] | None) -> DesignReport:
 # --------------------------------------------------------------------------------------------
 # real-twisting laws, Chapters 4 and 5
 # --------------------------------------------------------------------------------------------
-
-_RT_OPTIONS: dict[str, Any] = {
-    "c_bound": float("nan"),  # override C (rad/s^2); NaN: computed
-    "c_region": "envelope",  # 'envelope' or 'sliding' (2-sliding set s = s_dot = 0)
-    "y_max_m": 3000.0,
-}
 
 
 def _a_rta(al: float, be: float, tau: float, y, ce, phi, v):
@@ -590,20 +464,15 @@ def _check_twisting(
     printed: dict[str, float],
     where: str,
 ) -> DesignReport:
-    p, opt = _split(params_class(law)(), _RT_OPTIONS, overrides, law)
-    if p.tau_s <= 0.0:
-        raise DesignInputError("tau_s must be > 0")
-    if opt["c_region"] not in ("envelope", "sliding"):
-        raise DesignInputError("c_region must be 'envelope' or 'sliding'")
+    p, opt = _split(law, TwistingOptions(), overrides)
     v_min, v_max = p.v_min_mps, p.v_max_mps
-    _v_grid(v_min, v_max)
     k_big = G_MPS2 / (v_min * p.tau_s * math.cos(p.phi_max_rad) ** 2)  # (4.16)/(5.14)
     k_r = G_MPS2 / (v_max * p.tau_s)  # (4.17)/(5.15) with phi_min = 0
-    c_env, c_slide, arg = _c_bounds(a_fun, p, opt["y_max_m"])
-    if math.isfinite(opt["c_bound"]):
-        c = opt["c_bound"]
+    c_env, c_slide, arg = _c_bounds(a_fun, p, opt.y_max_m)
+    if opt.c_bound is not None:
+        c = opt.c_bound
         c_src = "c_bound override"
-    elif opt["c_region"] == "sliding":
+    elif opt.c_region == "sliding":
         c = c_slide
         c_src = "2-sliding set s = s_dot = 0"
     else:
@@ -670,10 +539,10 @@ def _check_twisting(
         "(select with --set c_region=sliding, or give --set c_bound=VALUE).",
         "r1, r2 are in rad (the thesis prints them in degrees).",
     )
-    return DesignReport(
-        law=law,
-        params=_params_items(p),
-        options=tuple(opt.items()),
+    return _report(
+        law,
+        p,
+        opt,
         bounds=tuple(bounds),
         conditions=tuple(conds),
         ranges=ranges,
@@ -691,7 +560,7 @@ def _check_rta(overrides: Mapping[str, Any] | None) -> DesignReport:
         eq_kbig="(4.16)",
         eq_a="(4.11)",
         with_415=True,
-        printed={"K_R": 2.1888, "k_r": 1.7658, "C": 0.15},
+        printed={"K_R": thesis.RTA_K_R, "k_r": thesis.RTA_SMALL_K_R, "C": thesis.RTA_C},
         where="section 4.2.2",
     )
 
@@ -705,7 +574,7 @@ def _check_pigc(overrides: Mapping[str, Any] | None) -> DesignReport:
         eq_kbig="(5.14)",
         eq_a="(5.8)",
         with_415=False,
-        printed={"K_R": 0.9335, "k_r": 0.7568, "C": 0.16},
+        printed={"K_R": thesis.PIGC_K_R, "k_r": thesis.PIGC_SMALL_K_R, "C": thesis.PIGC_C},
         where="section 5.2.1.1",
     )
 
@@ -716,9 +585,7 @@ def _check_pigc(overrides: Mapping[str, Any] | None) -> DesignReport:
 
 
 def _check_manifold3d(overrides: Mapping[str, Any] | None) -> DesignReport:
-    p, opt = _split(params_class("manifold3d")(), {}, overrides, "manifold3d")
-    if p.gamma <= 0.0 or p.tau_s <= 0.0:
-        raise DesignInputError("gamma and tau_s must be > 0")
+    p, opt = _split("manifold3d", Manifold3DOptions(), overrides)
     v = _v_grid(p.v_min_mps, p.v_max_mps)
     u = p.v_uncertainty
     # (6.21): tau/gamma |g/V~ - g/V| + alpha beta tau/gamma |V~ - V|, V~ = (1+u) V, |tan|,|sin|=1
@@ -760,146 +627,8 @@ def _check_manifold3d(overrides: Mapping[str, Any] | None) -> DesignReport:
         f"(6.22) is (6.21) with V~ = (1+{u:g}) V: |g/V~ - g/V| = {1 - 1 / (1 + u):.4g} g/V "
         "(thesis 0.091) and |V~ - V| = 0.1 V; evaluated over the V envelope.",
     )
-    return DesignReport(
-        law="manifold3d",
-        params=_params_items(p),
-        options=tuple(opt.items()),
-        bounds=bounds,
-        conditions=conds,
-        ranges=ranges,
-        notes=notes,
-    )
-
-
-# --------------------------------------------------------------------------------------------
-# super-twisting roll autopilot, Appendix B / section 5.2.2.1
-# --------------------------------------------------------------------------------------------
-
-_STA_OPTIONS: dict[str, Any] = {
-    # rho S b (C3 Cl_da + C4 Cn_da) / 2 (1/(m rad)), from k_s = 320.76 at 30 m/s (B.31)
-    "roll_power_per_m": 320.76 / 30.0**2,
-    "v_min_mps": 30.0,  # roll-autopilot envelope of Appendix B (k_s, K_S at 30, 37 m/s)
-    "v_max_mps": 37.0,
-    "a_max": 13.368,  # |a(t,x)|max (rad/s^2), Appendix B with C_s = 5 (plant figure)
-    "adot_max": 182.4847,  # max |a_dot| (rad/s^3), Appendix B (B.33)-(B.34) (plant figure)
-    "bdot_max": 184.6152,  # max |b_dot| (rad/s^3 per rad), Appendix B (plant figure)
-    "c_bound": float("nan"),  # override C of (2.40); NaN: adot_max + U_S bdot_max
-}
-
-
-def _sta_params_default() -> Any:
-    from autopilot.roll import STAAutopilot  # autopilot/ is pure Python too
-
-    return STAAutopilot.Params()
-
-
-def _check_sta(overrides: Mapping[str, Any] | None) -> DesignReport:
-    p, opt = _split(_sta_params_default(), _STA_OPTIONS, overrides, "sta")
-    kb = opt["roll_power_per_m"]
-    v_min, v_max = opt["v_min_mps"], opt["v_max_mps"]
-    _v_grid(v_min, v_max)
-    k_s = kb * v_min**2  # (B.31)
-    k_big = kb * v_max**2  # (B.32)
-    u_s = p.u_s_rad
-    c_formula = opt["adot_max"] + u_s * opt["bdot_max"]  # (2.40): |a_dot| + U_S |b_dot| <= C
-    c = opt["c_bound"] if math.isfinite(opt["c_bound"]) else c_formula
-    a_max = opt["a_max"]
-    gam = p.gamma
-    kk = p.k
-    lam = p.lam
-    gamma_max = a_max / (k_s * u_s)  # (5.26) form of (2.39)
-    conds: list[Condition] = [
-        Condition(
-            "(2.38)",
-            "0 <= k_s <= K_S",
-            k_s,
-            "<=",
-            k_big,
-            0.0 <= k_s <= k_big,
-        ),
-        Condition("(2.37)", "0 < gamma < 1", gam, "<", 1.0, 0.0 < gam < 1.0),
-        Condition(
-            "(2.39)/(5.26)", "gamma < |a|max / (k_s U_S)", gam, "<", gamma_max, gam < gamma_max
-        ),
-        Condition("(2.41)", "k_s K >= C", k_s * kk, ">=", c, k_s * kk >= c),
-    ]
-    if k_s * kk > c and 0.0 < gam < 1.0:
-        lam_min = math.sqrt(
-            2.0 * (k_s * kk + c) * k_big * (1.0 + gam) / ((k_s * kk - c) * k_s**2 * (1.0 - gam))
-        )
-        conds.append(Condition("(2.42)", "lambda > lambda_min", lam, ">", lam_min, lam > lam_min))
-    else:
-        lam_min = math.nan
-        conds.append(
-            Condition(
-                "(2.42)",
-                "lambda > lambda_min (undefined: needs k_s K > C)",
-                lam,
-                ">",
-                lam_min,
-                False,
-            )
-        )
-    k_min = c / k_s
-    bounds = (
-        Bound("k_s", k_s, "rad/s^2 per rad", "(B.31)", f"V = {v_min:g} m/s"),
-        Bound("K_S", k_big, "rad/s^2 per rad", "(B.32)", f"V = {v_max:g} m/s"),
-        Bound(
-            "C",
-            c,
-            "rad/s^3",
-            "(2.40)",
-            "max|a_dot| + U_S max|b_dot| (Appendix B plant figures)"
-            if not math.isfinite(opt["c_bound"])
-            else "c_bound override",
-        ),
-        Bound("a_max", a_max, "rad/s^2", "(B.35)", "plant figure from Appendix B (C_s = 5)"),
-        Bound("gamma_max", gamma_max, "-", "(5.26)"),
-        Bound("K_min", k_min, "rad/s", "(2.41)"),
-        Bound("lambda_min", lam_min, "rad/(rad/s)^gamma", "(2.42)"),
-    )
-    ranges = (
-        GainRange("gamma", 0.0, min(1.0, gamma_max), "-", "(2.37), (5.26)"),
-        GainRange("k", k_min, _INF, "rad/s", "(2.41)", "closed at K_min"),
-        GainRange("lam", lam_min, _INF, "rad/(rad/s)^gamma", "(2.42)", "given k and gamma"),
-    )
-    disc = tuple(
-        Discrepancy(name, printed_value, value, where, note)
-        for name, printed_value, value, where, note in (
-            ("k_s", 320.76, k_s, "(5.24), Appendix B", "(B.31)"),
-            ("K_S", 487.9116, k_big, "(5.24), Appendix B", "(B.32)"),
-            (
-                "C",
-                192.1511,
-                c_formula,
-                "Appendix B",
-                "(2.40) with the printed |a_dot| 182.4847, |b_dot| 184.6152 and U_S = "
-                f"{math.degrees(u_s):g} deg; the printed C is what U_S = 3 deg gives",
-            ),
-        )
-        if abs(printed_value - value) > 5e-5 * abs(printed_value)
-    )
-    notes = (
-        "(2.42) is printed with 'alpha' and 'K_m'; read as the integral gain K and k_s: "
-        "lambda > sqrt(2 (k_s K + C) K_S (1+gamma) / ((k_s K - C) k_s^2 (1-gamma))).",
-        "|a_dot|, |b_dot| and |a|max depend on the airframe (B.33)-(B.35); the defaults are the "
-        "thesis's Appendix B figures (override with --set adot_max=..., bdot_max=..., a_max=..., "
-        "or impose C with --set c_bound=...).",
-        "Appendix B chooses K = 1.75, gamma = 0.35, lambda = 0.55 (aileron in rad); section "
-        "5.2.2.1 says K = 2.5, lambda = 1.5; Table 5.2 prints K = 0.5, lambda = 3, gamma = 0.65.",
-        "The thesis prints two plant figures for the same airframe: C = 192.1511 and "
-        "|a|max = 13.368 (Appendix B, C_s = 5) but C = 633.6121 and |a|max = 9.4128 "
-        "(section 5.2.2.1, C_s = 10); the defaults here are Appendix B's.",
-    )
-    return DesignReport(
-        law="sta",
-        params=_params_items(p),
-        options=tuple(opt.items()),
-        bounds=bounds,
-        conditions=tuple(conds),
-        ranges=ranges,
-        discrepancies=disc,
-        notes=notes,
+    return _report(
+        "manifold3d", p, opt, bounds=bounds, conditions=conds, ranges=ranges, notes=notes
     )
 
 
@@ -914,21 +643,39 @@ _CHECKS: dict[str, Callable[[Mapping[str, Any] | None], DesignReport]] = {
     "rta": _check_rta,
     "pigc": _check_pigc,
     "manifold3d": _check_manifold3d,
-    "sta": _check_sta,
 }
 
 
 def laws() -> list[str]:
-    """Names the checker knows: the registered guidance laws plus the 'sta' autopilot."""
-    return list(registered_names()) + ["sta"]
+    """The guidance laws the checker knows (every registered law; those without sliding-mode
+    conditions in the thesis are rejected by :func:`check` with a message saying so)."""
+    return list(registered_names())
+
+
+def checkable() -> list[str]:
+    """The guidance laws with design conditions."""
+    return list(_CHECKS)
+
+
+def options_class(law_name: str) -> type:
+    """The checker-options dataclass of a checkable law."""
+    return {
+        "sigma_z": FosmcOptions,
+        "sigma_p": FosmcOptions,
+        "sigma_c": FosmcOptions,
+        "rta": TwistingOptions,
+        "pigc": TwistingOptions,
+        "manifold3d": Manifold3DOptions,
+    }[law_name]
 
 
 def check(law_name: str, overrides: Mapping[str, Any] | None = None) -> DesignReport:
     """Evaluate the thesis's design conditions for ``law_name`` with its Params overridden.
 
-    ``overrides`` maps Params field names (and checker options such as ``c_bound``) to values
-    (numbers, or strings from the command line). Raises :class:`DesignInputError` for an unknown
-    law, a law without sliding-mode design conditions, or an unknown/invalid parameter.
+    ``overrides`` maps Params field names (or their ``_deg``/``_dps`` names) and checker options
+    (``c_bound``, ``c_region``, ``y_max_m``) to typed values, checked by the one parameter
+    pipeline (:mod:`core.params`). Raises :class:`DesignInputError` for an unknown law, a law
+    without sliding-mode design conditions, or an unknown/invalid parameter.
     """
     if law_name not in laws():
         raise DesignInputError(f"unknown law {law_name!r}; known: {', '.join(laws())}")

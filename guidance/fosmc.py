@@ -41,28 +41,21 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
+from core.params import param, validate
+from guidance.base import (
+    ENVELOPE,
+    GuidanceInput,
+    GuidanceOutput,
+    phi_max_param,
+    sat,
+    smooth_sign,
+    v_max_param,
+    v_min_param,
+    v_uncertainty_param,
+    wrap_sliding,
+)
 
 _SQRT_PI = math.sqrt(math.pi)
-
-
-def _require(condition: bool, law: str, message: str) -> None:
-    if not condition:
-        raise ValueError(f"guidance law {law!r}: {message}")
-
-
-def _check_common(law: str, k_name: str, eps_name: str, params: object) -> None:
-    values = vars(params)
-    for name, value in values.items():
-        _require(math.isfinite(value), law, f"parameter {name}={value!r} is not finite")
-    k, eps, phi_max_rad = values[k_name], values[eps_name], values["phi_max_rad"]
-    _require(k >= 0.0, law, f"switching gain {k_name} must be >= 0, got {k!r}")
-    _require(eps > 0.0, law, f"boundary layer {eps_name} must be > 0, got {eps!r}")
-    _require(
-        0.0 < phi_max_rad < math.pi / 2.0,
-        law,
-        f"phi_max_rad must be in (0, pi/2), got {phi_max_rad!r}",
-    )
 
 
 class _FOSMCLaw:
@@ -127,30 +120,32 @@ class SigmaZLaw(_FOSMCLaw):
     class Params:
         """Parameters of the sigma_z law (SI; see module docstring for units)."""
 
-        alpha1: float = 0.95
-        """Manifold gain (dimensionless); large-|y| intercept course is alpha1 pi/2 rad."""
-        beta1: float = math.sqrt(math.pi) * 0.005
-        """Manifold curvature (1/m); slope of chi_E at y = 0 is alpha1 beta1 rad/m."""
-        k_z: float = 0.42
-        """Switching gain on u = tan(phi_ref) (dimensionless)."""
-        eps_z: float = 0.3
-        """Boundary-layer width (rad, unit of sigma)."""
-        phi_max_rad: float = math.pi / 4.0
-        """Roll reference bound (rad)."""
-        sigma_z_min: float = 0.15
-        """Design-check only: |sigma| at the boundary-layer edge (rad), as sigma_p_min."""
-        v_uncertainty: float = 0.1
-        """Design-check only: relative ground-speed uncertainty, (3.17)."""
-        v_min_mps: float = 28.0
-        """Design-check only: envelope minimum ground speed (m/s), (2.43)."""
-        v_max_mps: float = 38.0
-        """Design-check only: envelope maximum ground speed (m/s), (2.43)."""
+        alpha1: float = param(
+            0.95, "-", "manifold gain; large-|y| intercept course alpha1 pi/2 rad", gt=0.0, le=1.0
+        )
+        beta1: float = param(
+            math.sqrt(math.pi) * 0.005,
+            "1/m",
+            "manifold curvature; slope of chi_E at y = 0 is alpha1 beta1 rad/m",
+            gt=0.0,
+            le=1.0,
+        )
+        k_z: float = param(0.42, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
+        eps_z: float = param(0.3, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
+        phi_max_rad: float = phi_max_param()
+        sigma_z_min: float = param(
+            0.15,
+            "rad",
+            "design-check only: |sigma| at the boundary-layer edge, as sigma_p_min",
+            gt=0.0,
+            le=math.pi,
+        )
+        v_uncertainty: float = v_uncertainty_param()
+        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
 
         def __post_init__(self) -> None:
-            law = "sigma_z"
-            _check_common(law, "k_z", "eps_z", self)
-            _require(self.alpha1 > 0.0, law, f"alpha1 must be > 0, got {self.alpha1!r}")
-            _require(self.beta1 > 0.0, law, f"beta1 must be > 0, got {self.beta1!r}")
+            validate(self, "guidance law 'sigma_z'", ENVELOPE)
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else self.Params()
@@ -181,30 +176,30 @@ class SigmaPLaw(_FOSMCLaw):
     class Params:
         """Parameters of the sigma_p law, section 3.4 (SI; see module docstring for units)."""
 
-        alpha2: float = 0.95 * math.pi / 2.0
-        """Manifold gain (rad): large-|y| intercept course, |alpha2| <= pi/2."""
-        beta2: float = 0.005
-        """Manifold curvature (1/m)."""
-        k_p: float = 0.42
-        """Switching gain on u = tan(phi_ref) (dimensionless)."""
-        eps_p: float = 0.3
-        """Boundary-layer width (rad, unit of sigma)."""
-        phi_max_rad: float = math.pi / 4.0
-        """Roll reference bound (rad), (3.20)."""
-        sigma_p_min: float = 0.15
-        """Design-check only: |sigma_p| at the boundary-layer edge (rad), (3.16)-(3.18), (3.24)."""
-        v_uncertainty: float = 0.1
-        """Design-check only: relative ground-speed uncertainty, (3.17)."""
-        v_min_mps: float = 28.0
-        """Design-check only: envelope minimum ground speed (m/s), (2.43)."""
-        v_max_mps: float = 38.0
-        """Design-check only: envelope maximum ground speed (m/s), (2.43)."""
+        alpha2: float = param(
+            0.95 * math.pi / 2.0,
+            "rad",
+            "manifold gain: large-|y| intercept course, |alpha2| <= pi/2",
+            gt=0.0,
+            le=math.pi / 2.0,
+        )
+        beta2: float = param(0.005, "1/m", "manifold curvature", gt=0.0, le=1.0)
+        k_p: float = param(0.42, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
+        eps_p: float = param(0.3, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
+        phi_max_rad: float = phi_max_param("roll reference bound, (3.20)")
+        sigma_p_min: float = param(
+            0.15,
+            "rad",
+            "design-check only: |sigma_p| at the boundary-layer edge, (3.16)-(3.18), (3.24)",
+            gt=0.0,
+            le=math.pi,
+        )
+        v_uncertainty: float = v_uncertainty_param()
+        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
 
         def __post_init__(self) -> None:
-            law = "sigma_p"
-            _check_common(law, "k_p", "eps_p", self)
-            _require(self.alpha2 > 0.0, law, f"alpha2 must be > 0, got {self.alpha2!r}")
-            _require(self.beta2 > 0.0, law, f"beta2 must be > 0, got {self.beta2!r}")
+            validate(self, "guidance law 'sigma_p'", ENVELOPE)
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else self.Params()
@@ -236,30 +231,36 @@ class SigmaCLaw(_FOSMCLaw):
     class Params:
         """Parameters of the sigma_c law, section 3.4 (SI; see module docstring for units)."""
 
-        alpha3: float = 0.97 * math.pi / 2.0
-        """Manifold gain (rad): large-|y| intercept course, |alpha3| <= pi/2."""
-        beta3: float = 120.0
-        """Manifold half-value distance (m): chi_E = -alpha3/2 at |y| = beta3."""
-        k_c: float = 0.35
-        """Switching gain on u = tan(phi_ref) (dimensionless)."""
-        eps_c: float = 0.4
-        """Boundary-layer width (rad, unit of sigma)."""
-        phi_max_rad: float = math.pi / 4.0
-        """Roll reference bound (rad), (3.43)."""
-        sigma_c_min: float = 0.15
-        """Design-check only: |sigma_c| at the boundary-layer edge (rad), (3.40)-(3.41), (3.47)."""
-        v_uncertainty: float = 0.1
-        """Design-check only: relative ground-speed uncertainty, (3.17)."""
-        v_min_mps: float = 28.0
-        """Design-check only: envelope minimum ground speed (m/s), (2.43)."""
-        v_max_mps: float = 38.0
-        """Design-check only: envelope maximum ground speed (m/s), (2.43)."""
+        alpha3: float = param(
+            0.97 * math.pi / 2.0,
+            "rad",
+            "manifold gain: large-|y| intercept course, |alpha3| <= pi/2",
+            gt=0.0,
+            le=math.pi / 2.0,
+        )
+        beta3: float = param(
+            120.0,
+            "m",
+            "manifold half-value distance: chi_E = -alpha3/2 at |y| = beta3",
+            gt=0.0,
+            le=1e4,
+        )
+        k_c: float = param(0.35, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
+        eps_c: float = param(0.4, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
+        phi_max_rad: float = phi_max_param("roll reference bound, (3.43)")
+        sigma_c_min: float = param(
+            0.15,
+            "rad",
+            "design-check only: |sigma_c| at the boundary-layer edge, (3.40)-(3.41), (3.47)",
+            gt=0.0,
+            le=math.pi,
+        )
+        v_uncertainty: float = v_uncertainty_param()
+        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
 
         def __post_init__(self) -> None:
-            law = "sigma_c"
-            _check_common(law, "k_c", "eps_c", self)
-            _require(self.alpha3 > 0.0, law, f"alpha3 must be > 0, got {self.alpha3!r}")
-            _require(self.beta3 > 0.0, law, f"beta3 must be > 0, got {self.beta3!r}")
+            validate(self, "guidance law 'sigma_c'", ENVELOPE)
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else self.Params()

@@ -45,7 +45,19 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
+from core.params import param, validate
+from guidance.base import (
+    ENVELOPE,
+    GuidanceInput,
+    GuidanceOutput,
+    phi_max_param,
+    sat,
+    smooth_sign,
+    v_max_param,
+    v_min_param,
+    v_uncertainty_param,
+    wrap_sliding,
+)
 
 _FEEDFORWARD_MODES = ("manifold", "thesis", "none")
 
@@ -59,50 +71,52 @@ class Manifold3DLaw:
     class Params:
         """Table 6.1 parameters (SI; see module docstring for units)."""
 
-        alpha: float = 0.9
-        """Manifold gain (dimensionless), (6.1); (6.3) asks alpha <= 1 - gamma/2."""
-        beta: float = 0.01
-        """Manifold curvature (1/m), (6.1)."""
-        gamma: float = 0.1
-        """Roll weight in the manifold (dimensionless), (6.1)."""
-        k: float = 0.95
-        """Switching gain on phi_E (rad), (6.12), bounded below by (6.22)."""
-        eps: float = 0.3
-        """Boundary-layer width (rad, unit of sigma), (6.28)."""
-        tau_s: float = 0.3
-        """Roll-loop time constant assumed by the law (s), (5.2)."""
-        phi_max_rad: float = math.pi / 4.0
-        """Roll bound (rad), section 6.3.3."""
-        feedforward: str = "manifold"
-        """Curved-path feed-forward: 'manifold' (default, corrected), 'thesis' (6.13), 'none'."""
-        sigma_min: float = 0.15
-        """Design-check only: |sigma| at the boundary-layer edge (rad), section 6.4.1."""
-        v_uncertainty: float = 0.1
-        """Design-check only: relative ground-speed uncertainty, V~ = 1.1 V in (6.21)-(6.22)."""
-        v_min_mps: float = 28.0
-        """Design-check only: envelope minimum ground speed (m/s), (2.43)."""
-        v_max_mps: float = 38.0
-        """Design-check only: envelope maximum ground speed (m/s), (2.43)."""
+        alpha: float = param(
+            0.9, "-", "manifold gain, (6.1); (6.3) asks alpha <= 1 - gamma/2", gt=0.0, le=1.0
+        )
+        beta: float = param(0.01, "1/m", "manifold curvature, (6.1)", gt=0.0, le=1.0)
+        gamma: float = param(
+            0.1,
+            "-",
+            "roll weight in the manifold (rad of chi_E per rad of phi), (6.1)",
+            gt=0.0,
+            lt=2.0,
+        )
+        k: float = param(
+            0.95,
+            "rad",
+            "switching gain on phi_E, (6.12), bounded below by (6.22)",
+            ge=0.0,
+            le=10.0,
+        )
+        eps: float = param(
+            0.3, "rad", "boundary-layer width (unit of sigma), (6.28)", gt=0.0, le=10.0
+        )
+        tau_s: float = param(
+            0.3, "s", "roll-loop time constant assumed by the law, (5.2)", gt=0.0, le=10.0
+        )
+        phi_max_rad: float = phi_max_param("roll bound, section 6.3.3")
+        feedforward: str = param(
+            "manifold",
+            "-",
+            "curved-path feed-forward: manifold (default, corrected), thesis (6.13), none",
+            choices=_FEEDFORWARD_MODES,
+        )
+        sigma_min: float = param(
+            0.15,
+            "rad",
+            "design-check only: |sigma| at the boundary-layer edge, section 6.4.1",
+            gt=0.0,
+            le=math.pi,
+        )
+        v_uncertainty: float = v_uncertainty_param(
+            "design-check only: relative ground-speed uncertainty, V~ = 1.1 V in (6.21)-(6.22)"
+        )
+        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
 
         def __post_init__(self) -> None:
-            def require(cond: bool, msg: str) -> None:
-                if not cond:
-                    raise ValueError(f"guidance law 'manifold3d': {msg}")
-
-            for key, value in vars(self).items():
-                if key != "feedforward":
-                    require(math.isfinite(value), f"parameter {key}={value!r} is not finite")
-            for key in ("alpha", "beta", "gamma", "eps", "tau_s"):
-                require(getattr(self, key) > 0.0, f"{key} must be > 0, got {getattr(self, key)!r}")
-            require(self.k >= 0.0, f"k must be >= 0, got {self.k!r}")
-            require(
-                0.0 < self.phi_max_rad < math.pi / 2.0,
-                f"phi_max_rad must be in (0, pi/2), got {self.phi_max_rad!r}",
-            )
-            require(
-                self.feedforward in _FEEDFORWARD_MODES,
-                f"feedforward must be one of {_FEEDFORWARD_MODES}, got {self.feedforward!r}",
-            )
+            validate(self, "guidance law 'manifold3d'", ENVELOPE)
 
     def __init__(self, params: Params | None = None) -> None:
         self.params = params if params is not None else self.Params()

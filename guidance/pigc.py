@@ -34,7 +34,17 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, check_params, sat, smooth_sign
+from core.params import param, validate
+from guidance.base import (
+    ENVELOPE,
+    GuidanceInput,
+    GuidanceOutput,
+    phi_max_param,
+    sat,
+    smooth_sign,
+    v_max_param,
+    v_min_param,
+)
 from guidance.rta import rta_sigma, rta_sigma_dot
 
 
@@ -73,38 +83,39 @@ class PIGCLaw:
 
     @dataclass(frozen=True)
     class Params:
-        """Parameters of the Chapter 5 outer loop; defaults from Table 5.1.
+        """Parameters of the Chapter 5 outer loop; defaults from Table 5.1 (SI)."""
 
-        alpha: manifold gain (dimensionless); beta: manifold slope (1/m).
-        r1_rad, r2_rad: twisting gains (rad of roll error); Table 5.1 prints 26 and 16 (deg).
-        tau_s: roll-loop lag (s) of (5.1), 0.35 s.
-        eps1: boundary layer on s (rad); eps2: boundary layer on s_dot (rad/s).
-        k_circ: circular-path proportional gain K_circ (s), 6.
-        phi_max_rad: roll bound (rad), 45 deg (section 5.2.1.1).
-        v_min_mps, v_max_mps: ground-speed envelope of the design (m/s), for (5.14)-(5.15).
-        equivalent_control: include phi_E_eq = -a/b (5.10); off gives the pure twisting law.
-        """
-
-        alpha: float = 0.95
-        beta: float = 0.014
-        r1_rad: float = math.radians(26.0)
-        r2_rad: float = math.radians(16.0)
-        tau_s: float = 0.35
-        eps1: float = 0.7
-        eps2: float = 0.1
-        k_circ: float = 6.0
-        phi_max_rad: float = math.pi / 4.0
-        v_min_mps: float = 28.0
-        v_max_mps: float = 38.0
-        equivalent_control: bool = True
+        alpha: float = param(0.95, "-", "manifold gain, (5.3)", gt=0.0, le=1.0)
+        beta: float = param(0.014, "1/m", "manifold slope, (5.3)", gt=0.0, le=1.0)
+        r1_rad: float = param(
+            math.radians(26.0),
+            "rad",
+            "twisting gain on s (roll error); Table 5.1 prints 26 (deg)",
+            ge=0.0,
+            le=math.pi / 2.0,
+        )
+        r2_rad: float = param(
+            math.radians(16.0),
+            "rad",
+            "twisting gain on s_dot (roll error); Table 5.1 prints 16 (deg)",
+            ge=0.0,
+            le=math.pi / 2.0,
+        )
+        tau_s: float = param(0.35, "s", "roll-loop lag of (5.1)", gt=0.0, le=10.0)
+        eps1: float = param(0.7, "rad", "boundary layer on s", gt=0.0, le=10.0)
+        eps2: float = param(0.1, "rad/s", "boundary layer on s_dot", gt=0.0, le=10.0)
+        k_circ: float = param(
+            6.0, "s", "circular-path proportional gain K_circ, (5.13)", ge=0.0, le=1000.0
+        )
+        phi_max_rad: float = phi_max_param("roll bound, section 5.2.1.1")
+        v_min_mps: float = v_min_param("envelope minimum ground speed of the design, (5.14)")
+        v_max_mps: float = v_max_param("envelope maximum ground speed of the design, (5.15)")
+        equivalent_control: bool = param(
+            True, "-", "include phi_E_eq = -a/b (5.10); false gives the pure twisting law"
+        )
 
         def __post_init__(self) -> None:
-            check_params(
-                "pigc",
-                self,
-                positive=("alpha", "beta", "tau_s", "eps1", "eps2"),
-                nonnegative=("r1_rad", "r2_rad", "k_circ"),
-            )
+            validate(self, "guidance law 'pigc'", ENVELOPE)
 
     def __init__(self, params: PIGCLaw.Params | None = None) -> None:
         self.params = params if params is not None else PIGCLaw.Params()

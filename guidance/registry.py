@@ -10,7 +10,7 @@ import importlib
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from autopilot.base import replace_params
+from core.params import apply_overrides
 from guidance.base import GuidanceLaw
 
 # name -> (module, class). Imported lazily so a broken optional law cannot break the others.
@@ -55,10 +55,19 @@ def params_class(name: str) -> type:
 def make_law(name: str, overrides: Mapping[str, Any] | None = None) -> GuidanceLaw:
     """Build a law by name with the thesis's defaults, replacing the given parameters.
 
-    Unknown parameter names raise ``KeyError`` listing the valid ones.
+    ``overrides`` go through :func:`core.params.apply_overrides` (the pipeline every command
+    uses): field names or their ``_deg``/``_dps`` boundary names, values type- and
+    range-checked. An unknown parameter raises :class:`core.params.UnknownParamError` (a
+    ``KeyError``) naming the closest and listing the valid ones; a bad value raises
+    :class:`core.params.ParamError` (a ``ValueError``).
     """
     if name in _USER:
         return _USER[name](overrides)
     cls = law_class(name)
-    params = replace_params(cls.Params(), overrides, f"guidance law {name!r}")
+    params = apply_overrides(cls.Params(), overrides, what(name))
     return cls(params)
+
+
+def what(name: str) -> str:
+    """How errors name a law's parameters: ``guidance law 'sigma_p'``."""
+    return f"guidance law {name!r}"

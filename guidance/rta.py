@@ -26,12 +26,16 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from core.constants import G_MPS2
+from core.params import param, validate
 from guidance.base import (
+    ENVELOPE,
     GuidanceInput,
     GuidanceOutput,
-    check_params,
+    phi_max_param,
     sat,
     smooth_sign,
+    v_max_param,
+    v_min_param,
     wrap_sliding,
 )
 
@@ -66,37 +70,44 @@ class RTALaw:
 
     @dataclass(frozen=True)
     class Params:
-        """Parameters of the Chapter 4 law; defaults from Table 4.1 and section 4.2.2.
+        """Parameters of the Chapter 4 law; defaults from Table 4.1 and section 4.2.2 (SI)."""
 
-        alpha: manifold gain (dimensionless), |alpha| <= 1 keeps |chi_E| < 90 deg (4.5).
-        beta: manifold slope (1/m).
-        r1_rad, r2_rad: twisting gains (rad of roll reference); thesis 35 deg and 10 deg.
-        tau_s: roll-loop lag (s) of (4.1); used by the design checker ((4.16), (4.17)).
-        eps1: boundary layer on s (rad); eps2: boundary layer on s_dot (rad/s) (4.18).
-        phi_max_rad: roll reference bound (rad), 45 deg.
-        v_min_mps, v_max_mps: ground-speed envelope of the design (m/s), 28-38 m/s.
-        feedforward: add the curvature feed-forward atan(V chi_R_dot / g) of (4.19).
-        """
-
-        alpha: float = 0.8
-        beta: float = 0.008
-        r1_rad: float = math.radians(35.0)
-        r2_rad: float = math.radians(10.0)
-        tau_s: float = 0.4
-        eps1: float = 0.20
-        eps2: float = 0.25
-        phi_max_rad: float = math.pi / 4.0
-        v_min_mps: float = 28.0
-        v_max_mps: float = 38.0
-        feedforward: bool = True
+        alpha: float = param(
+            0.8, "-", "manifold gain; |alpha| <= 1 keeps |chi_E| < 90 deg, (4.5)", gt=0.0, le=1.0
+        )
+        beta: float = param(0.008, "1/m", "manifold slope, (4.5)", gt=0.0, le=1.0)
+        r1_rad: float = param(
+            math.radians(35.0),
+            "rad",
+            "twisting gain on s (roll reference); the thesis's 35 deg",
+            ge=0.0,
+            le=math.pi / 2.0,
+        )
+        r2_rad: float = param(
+            math.radians(10.0),
+            "rad",
+            "twisting gain on s_dot (roll reference); the thesis's 10 deg",
+            ge=0.0,
+            le=math.pi / 2.0,
+        )
+        tau_s: float = param(
+            0.4,
+            "s",
+            "roll-loop lag of (4.1); used by the design checker, (4.16)-(4.17)",
+            gt=0.0,
+            le=10.0,
+        )
+        eps1: float = param(0.20, "rad", "boundary layer on s, (4.18)", gt=0.0, le=10.0)
+        eps2: float = param(0.25, "rad/s", "boundary layer on s_dot, (4.18)", gt=0.0, le=10.0)
+        phi_max_rad: float = phi_max_param("roll reference bound, Table 4.1")
+        v_min_mps: float = v_min_param()
+        v_max_mps: float = v_max_param()
+        feedforward: bool = param(
+            True, "-", "add the curvature feed-forward atan(V chi_R_dot / g) of (4.19)"
+        )
 
         def __post_init__(self) -> None:
-            check_params(
-                "rta",
-                self,
-                positive=("alpha", "beta", "tau_s", "eps1", "eps2"),
-                nonnegative=("r1_rad", "r2_rad"),
-            )
+            validate(self, "guidance law 'rta'", ENVELOPE)
 
     def __init__(self, params: RTALaw.Params | None = None) -> None:
         self.params = params if params is not None else RTALaw.Params()

@@ -18,61 +18,44 @@ the record, its units and its ranges.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
-from typing import Any
+from dataclasses import dataclass, fields
 
-
-def _meta(unit: str, doc: str, lo: float, hi: float) -> dict[str, Any]:
-    return {"unit": unit, "doc": doc, "ge": lo, "le": hi}
+from core.params import param, validate
 
 
 @dataclass(frozen=True)
 class PlantParams:
     """Deviations of the flown airframe from the nominal JSBSim model (SI)."""
 
-    cy0: float = field(
-        default=-0.013,
-        metadata=_meta(
-            "-", "side-force offset Cy0 (section 4.4; 0: a symmetric airframe)", -0.1, 0.1
-        ),
+    cy0: float = param(
+        -0.013, "-", "side-force offset Cy0 (section 4.4; 0: a symmetric airframe)", ge=-0.1, le=0.1
     )
-    mass_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the take-off mass (10.0 kg)", 0.5, 2.0)
+    mass_scale: float = param(1.0, "-", "factor on the take-off mass (10.0 kg)", ge=0.5, le=2.0)
+    ixx_scale: float = param(1.0, "-", "factor on the roll moment of inertia Ixx", ge=0.5, le=2.0)
+    iyy_scale: float = param(1.0, "-", "factor on the pitch moment of inertia Iyy", ge=0.5, le=2.0)
+    izz_scale: float = param(1.0, "-", "factor on the yaw moment of inertia Izz", ge=0.5, le=2.0)
+    roll_damping_scale: float = param(
+        1.0, "-", "factor on the roll damping derivative Cl_p", ge=0.0, le=3.0
     )
-    ixx_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the roll moment of inertia Ixx", 0.5, 2.0)
+    aileron_power_scale: float = param(
+        1.0, "-", "factor on the aileron power Cl_da", ge=0.2, le=3.0
     )
-    iyy_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the pitch moment of inertia Iyy", 0.5, 2.0)
+    dihedral_scale: float = param(1.0, "-", "factor on the dihedral effect Cl_beta", ge=0.0, le=3.0)
+    yaw_stability_scale: float = param(
+        1.0, "-", "factor on the weathercock stability Cn_beta", ge=0.0, le=3.0
     )
-    izz_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the yaw moment of inertia Izz", 0.5, 2.0)
+    side_force_scale: float = param(
+        1.0, "-", "factor on the side-force derivative CY_beta", ge=0.0, le=3.0
     )
-    roll_damping_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the roll damping derivative Cl_p", 0.0, 3.0)
+    servo_delay_s: float = param(
+        0.023, "s", "servo transport delay on every channel (Appendix A)", ge=0.0, le=0.2
     )
-    aileron_power_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the aileron power Cl_da", 0.2, 3.0)
+    servo_bandwidth_scale: float = param(
+        1.0, "-", "factor on the servo's natural frequency (27 rad/s, eq. A.1)", ge=0.2, le=5.0
     )
-    dihedral_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the dihedral effect Cl_beta", 0.0, 3.0)
-    )
-    yaw_stability_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the weathercock stability Cn_beta", 0.0, 3.0)
-    )
-    side_force_scale: float = field(
-        default=1.0, metadata=_meta("-", "factor on the side-force derivative CY_beta", 0.0, 3.0)
-    )
-    servo_delay_s: float = field(
-        default=0.023,
-        metadata=_meta("s", "servo transport delay on every channel (Appendix A)", 0.0, 0.2),
-    )
-    servo_bandwidth_scale: float = field(
-        default=1.0,
-        metadata=_meta(
-            "-", "factor on the servo's natural frequency (27 rad/s, eq. A.1)", 0.2, 5.0
-        ),
-    )
+
+    def __post_init__(self) -> None:
+        validate(self, "plant")
 
     def is_nominal(self) -> bool:
         """True when every field has its default (the model flies unchanged)."""

@@ -30,23 +30,18 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from core.angles import wrap_pi
 from core.constants import RAD_PER_DEG
+from core.params import param, validate
 
 DEG = RAD_PER_DEG
 NOISE_BLOCK = 256
 """Samples of noise drawn per call to the generator (speed: one numpy call per 256 samples)."""
-
-
-def _meta(unit: str, doc: str, lo: float | None = 0.0, hi: float | None = None) -> dict[str, Any]:
-    """Field metadata used by the scenario schema (sim/scenario.py) and its generated docs:
-    SI unit, SI range [lo, hi], description."""
-    return {"unit": unit, "doc": doc, "ge": lo, "le": hi}
 
 
 def period_steps(physics_hz: int, rate_hz: int, who: str) -> int:
@@ -79,37 +74,32 @@ class AhrsParams:
     + white noise N(0, noise_std^2) per sample.
     """
 
-    rate_hz: int = field(default=100, metadata=_meta("Hz", "AHRS output rate", 1, 1000))
-    attitude_noise_std_rad: float = field(
-        default=0.3 * DEG,
-        metadata=_meta("rad", "white noise std on roll and pitch (engine vibration)", 0, 10 * DEG),
+    rate_hz: int = param(100, "Hz", "AHRS output rate", ge=1, le=1000)
+    attitude_noise_std_rad: float = param(
+        0.3 * DEG, "rad", "white noise std on roll and pitch (engine vibration)", ge=0, le=10 * DEG
     )
-    heading_noise_std_rad: float = field(
-        default=0.5 * DEG, metadata=_meta("rad", "white noise std on yaw", 0, 10 * DEG)
+    heading_noise_std_rad: float = param(
+        0.5 * DEG, "rad", "white noise std on yaw", ge=0, le=10 * DEG
     )
-    attitude_bias_std_rad: float = field(
-        default=0.5 * DEG,
-        metadata=_meta("rad", "std of the per-run constant bias on roll and pitch", 0, 10 * DEG),
+    attitude_bias_std_rad: float = param(
+        0.5 * DEG, "rad", "std of the per-run constant bias on roll and pitch", ge=0, le=10 * DEG
     )
-    heading_bias_std_rad: float = field(
-        default=1.0 * DEG,
-        metadata=_meta("rad", "std of the per-run constant bias on yaw", 0, 30 * DEG),
+    heading_bias_std_rad: float = param(
+        1.0 * DEG, "rad", "std of the per-run constant bias on yaw", ge=0, le=30 * DEG
     )
-    rate_noise_std_radps: float = field(
-        default=1.5 * DEG,
-        metadata=_meta("rad/s", "white noise std on p, q, r (engine vibration)", 0, 60 * DEG),
+    rate_noise_std_radps: float = param(
+        1.5 * DEG, "rad/s", "white noise std on p, q, r (engine vibration)", ge=0, le=60 * DEG
     )
-    rate_bias_std_radps: float = field(
-        default=0.2 * DEG,
-        metadata=_meta("rad/s", "std of the per-run constant bias on p, q, r", 0, 30 * DEG),
+    rate_bias_std_radps: float = param(
+        0.2 * DEG, "rad/s", "std of the per-run constant bias on p, q, r", ge=0, le=30 * DEG
     )
-    velocity_noise_std_mps: float = field(
-        default=0.1, metadata=_meta("m/s", "white noise std on vn, ve, vd", 0, 5.0)
+    velocity_noise_std_mps: float = param(0.1, "m/s", "white noise std on vn, ve, vd", ge=0, le=5.0)
+    velocity_bias_std_mps: float = param(
+        0.05, "m/s", "std of the per-run constant bias on vn, ve, vd", ge=0, le=5.0
     )
-    velocity_bias_std_mps: float = field(
-        default=0.05,
-        metadata=_meta("m/s", "std of the per-run constant bias on vn, ve, vd", 0, 5.0),
-    )
+
+    def __post_init__(self) -> None:
+        validate(self, "AHRS")
 
 
 @dataclass(frozen=True)
@@ -123,35 +113,29 @@ class GpsParams:
     SITL's SIM_GPS_LAG_MS default (100 ms); the thesis gives no figure.
     """
 
-    rate_hz: int = field(default=4, metadata=_meta("Hz", "GPS output rate", 1, 100))
-    latency_s: float = field(
-        default=0.1,
-        metadata=_meta("s", "output delay (rounded to the AHRS/push grid)", 0, 2.0),
+    rate_hz: int = param(4, "Hz", "GPS output rate", ge=1, le=100)
+    latency_s: float = param(0.1, "s", "output delay (rounded to the AHRS/push grid)", ge=0, le=2.0)
+    position_noise_std_m: float = param(
+        0.5, "m", "white noise std on north and east", ge=0, le=50.0
     )
-    position_noise_std_m: float = field(
-        default=0.5, metadata=_meta("m", "white noise std on north and east", 0, 50.0)
+    altitude_noise_std_m: float = param(1.0, "m", "white noise std on altitude", ge=0, le=50.0)
+    velocity_noise_std_mps: float = param(0.1, "m/s", "white noise std on vn and ve", ge=0, le=5.0)
+    drift_std_m: float = param(
+        1.0,
+        "m",
+        "stationary std of the Gauss-Markov drift on north and east (0: off)",
+        ge=0,
+        le=100.0,
     )
-    altitude_noise_std_m: float = field(
-        default=1.0, metadata=_meta("m", "white noise std on altitude", 0, 50.0)
+    altitude_drift_std_m: float = param(
+        2.0, "m", "stationary std of the Gauss-Markov drift on altitude (0: off)", ge=0, le=100
     )
-    velocity_noise_std_mps: float = field(
-        default=0.1, metadata=_meta("m/s", "white noise std on vn and ve", 0, 5.0)
+    drift_tau_s: float = param(
+        100.0, "s", "correlation time of the Gauss-Markov drift", ge=1.0, le=1e5
     )
-    drift_std_m: float = field(
-        default=1.0,
-        metadata=_meta(
-            "m", "stationary std of the Gauss-Markov drift on north and east (0: off)", 0, 100.0
-        ),
-    )
-    altitude_drift_std_m: float = field(
-        default=2.0,
-        metadata=_meta(
-            "m", "stationary std of the Gauss-Markov drift on altitude (0: off)", 0, 100
-        ),
-    )
-    drift_tau_s: float = field(
-        default=100.0, metadata=_meta("s", "correlation time of the Gauss-Markov drift", 1.0, 1e5)
-    )
+
+    def __post_init__(self) -> None:
+        validate(self, "GPS")
 
 
 @dataclass(frozen=True)
@@ -161,17 +145,15 @@ class BaroParams:
     altitude = truth + per-run bias + white noise; climb = -vd + white noise.
     """
 
-    rate_hz: int = field(default=10, metadata=_meta("Hz", "altimeter output rate", 1, 200))
-    altitude_noise_std_m: float = field(
-        default=0.3, metadata=_meta("m", "white noise std on altitude", 0, 20.0)
+    rate_hz: int = param(10, "Hz", "altimeter output rate", ge=1, le=200)
+    altitude_noise_std_m: float = param(0.3, "m", "white noise std on altitude", ge=0, le=20.0)
+    altitude_bias_std_m: float = param(
+        1.0, "m", "std of the per-run constant altitude bias (pressure drift)", ge=0, le=50
     )
-    altitude_bias_std_m: float = field(
-        default=1.0,
-        metadata=_meta("m", "std of the per-run constant altitude bias (pressure drift)", 0, 50),
-    )
-    climb_noise_std_mps: float = field(
-        default=0.2, metadata=_meta("m/s", "white noise std on climb rate", 0, 10.0)
-    )
+    climb_noise_std_mps: float = param(0.2, "m/s", "white noise std on climb rate", ge=0, le=10.0)
+
+    def __post_init__(self) -> None:
+        validate(self, "barometric altimeter")
 
 
 @dataclass(frozen=True)
@@ -181,13 +163,12 @@ class AirspeedParams:
     airspeed = truth + per-run bias + white noise, floored at 0.
     """
 
-    rate_hz: int = field(default=50, metadata=_meta("Hz", "airspeed output rate", 1, 1000))
-    noise_std_mps: float = field(
-        default=0.3, metadata=_meta("m/s", "white noise std on airspeed", 0, 10.0)
-    )
-    bias_std_mps: float = field(
-        default=0.2, metadata=_meta("m/s", "std of the per-run constant bias", 0, 10.0)
-    )
+    rate_hz: int = param(50, "Hz", "airspeed output rate", ge=1, le=1000)
+    noise_std_mps: float = param(0.3, "m/s", "white noise std on airspeed", ge=0, le=10.0)
+    bias_std_mps: float = param(0.2, "m/s", "std of the per-run constant bias", ge=0, le=10.0)
+
+    def __post_init__(self) -> None:
+        validate(self, "airspeed sensor")
 
 
 @dataclass(frozen=True)
@@ -195,11 +176,18 @@ class SensorParams:
     """All sensors. ``enabled=False`` makes every sensor return truth (noise and biases scaled by
     zero; the same numbers are still drawn from the generator)."""
 
-    ahrs: AhrsParams = field(default_factory=AhrsParams)
-    gps: GpsParams = field(default_factory=GpsParams)
-    baro: BaroParams = field(default_factory=BaroParams)
-    airspeed: AirspeedParams = field(default_factory=AirspeedParams)
-    enabled: bool = True
+    ahrs: AhrsParams = param(unit="-", doc="AHRS (100 Hz)", default_factory=AhrsParams)
+    gps: GpsParams = param(unit="-", doc="GPS (4 Hz)", default_factory=GpsParams)
+    baro: BaroParams = param(
+        unit="-", doc="barometric altimeter (10 Hz)", default_factory=BaroParams
+    )
+    airspeed: AirspeedParams = param(
+        unit="-", doc="pitot airspeed (50 Hz)", default_factory=AirspeedParams
+    )
+    enabled: bool = param(True, "-", "false: every sensor returns truth (no noise, no bias)")
+
+    def __post_init__(self) -> None:
+        validate(self, "sensors")
 
 
 # --------------------------------------------------------------------------------------------
