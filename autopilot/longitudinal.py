@@ -34,8 +34,8 @@ SURFACE_TRAVEL_RAD = 50.0 * DEG
 """Servo travel (HS5645MG, Appendix A): the widest surface limit or trim a hold may be given."""
 
 
-def _angle(default: float, doc: str, lo: float = -SURFACE_TRAVEL_RAD) -> Any:
-    return param(default, "rad", doc, ge=lo, le=SURFACE_TRAVEL_RAD)
+def _angle(default: float, doc: str) -> Any:
+    return param(default, "rad", doc, ge=-SURFACE_TRAVEL_RAD, le=SURFACE_TRAVEL_RAD)
 
 
 def _check(inp: Any, who: str) -> None:
@@ -114,7 +114,9 @@ class AltitudeHold:
         kd_h_radspm: float = param(
             0.02, "rad s/m", "pitch reference per m/s of climb rate", ge=0.0, le=1.0
         )
-        i_h_max_rad: float = _angle(5.0 * DEG, "authority of the altitude integrator", 0.0)
+        i_h_max_rad: float = param(
+            5.0 * DEG, "rad", "authority of the altitude integrator", ge=0.0, le=90.0 * DEG
+        )
         i_h_band_m: float = param(
             5.0, "m", "the altitude integrator runs only while |e_h| < band", ge=0.0, le=1000.0
         )
@@ -129,7 +131,9 @@ class AltitudeHold:
         )
         ki_theta_ps: float = param(0.6, "1/s", "pitch integrator gain", ge=0.0, le=20.0)
         kq_s: float = param(0.12, "s", "elevator per rad/s of pitch rate", ge=0.0, le=10.0)
-        i_theta_max_rad: float = _angle(8.0 * DEG, "authority of the pitch integrator", 0.0)
+        i_theta_max_rad: float = param(
+            8.0 * DEG, "rad", "authority of the pitch integrator", ge=0.0, le=90.0 * DEG
+        )
         k_turn_theta_rad: float = _angle(0.0, "pitch reference per unit (1/cos phi - 1)")
         k_turn_elevator_rad: float = _angle(4.0 * DEG, "nose-up elevator per unit (1/cos phi - 1)")
         phi_turn_max_rad: float = param(

@@ -241,16 +241,30 @@ class ParamError(ValueError):
 
 
 class UnknownParamError(ParamError, KeyError):
-    """An unknown parameter name (also a ``KeyError``, as the registries always raised)."""
+    """An unknown parameter name (also a ``KeyError``, as the registries always raised).
+
+    The problem names the owner (``unknown parameter of guidance law 'sigma_p'; did you mean
+    'k_p'? (valid: ...)``), so ``str()`` is the :attr:`detail` alone."""
+
+    def __init__(self, what: str, key: str, problem: str) -> None:
+        super().__init__(what, key, problem)
+        self.args = (self.detail,)
 
 
 class _RuleError(ParamError):
     """A cross-field rule failed (carries the rule so the message can be re-rendered in the
     units the keys were typed in)."""
 
-    def __init__(self, what: str, rule: _Ordered, params: Any, keys: Mapping[str, str]) -> None:
+    def __init__(
+        self,
+        what: str,
+        rule: _Ordered,
+        params: Any,
+        keys: Mapping[str, str],
+        given: Mapping[str, Any] | None = None,
+    ) -> None:
         self.rule = rule
-        key, value, problem = rule.render(params, keys)
+        key, value, problem = rule.render(params, keys, given or {})
         super().__init__(what, key, problem, value)
 
 
@@ -265,6 +279,8 @@ def show_value(value: Any) -> str:
     if isinstance(value, str):
         return repr(value)
     if isinstance(value, float):
+        if value.is_integer() and abs(value) < 1e6:
+            return f"{value:.1f}"  # 4.0, so a float given for an integer reads as one
         return f"{value:g}"
     text = repr(value)
     return text if len(text) < 60 else text[:57] + "..."
@@ -391,15 +407,20 @@ class _Ordered:
             return True
         return lo < hi if self.strict else lo <= hi
 
-    def render(self, params: Any, keys: Mapping[str, str]) -> tuple[str, Any, str]:
+    def render(
+        self, params: Any, keys: Mapping[str, str], given: Mapping[str, Any]
+    ) -> tuple[str, Any, str]:
         """(key, value, problem) in the units the keys were typed in: ``keys`` maps a field
-        name to the key it was given as (absent: not given)."""
+        name to the key it was given as and ``given`` to the value as given (absent: not
+        given)."""
         specs = {s.name: s for s in field_specs(type(params))}
         boundary = any(keys.get(n, n) != n for n in (self.low, self.high))
 
         def shown(name: str) -> tuple[str, Any]:
             spec = specs[name]
             value = getattr(params, name)
+            if name in given:
+                return keys[name], given[name]
             key = keys.get(name) or (spec.key if boundary else name)
             if key != name and isinstance(value, float):
                 value = _clean(rad_to_deg(value))
@@ -496,7 +517,9 @@ def _unknown(what: str, key: Any, specs: Sequence[_Spec]) -> UnknownParamError:
     close = difflib.get_close_matches(str(key), candidates, n=1) if isinstance(key, str) else []
     hint = f"; did you mean {close[0]!r}?" if close else ""
     shown = key if isinstance(key, str) else repr(key)
-    return UnknownParamError(what, shown, f"unknown parameter{hint} (valid: {', '.join(valid)})")
+    return UnknownParamError(
+        what, shown, f"unknown parameter of {what}{hint} (valid: {', '.join(valid)})"
+    )
 
 
 def _si_value(spec: _Spec, key: str, value: Any, in_degrees: bool, what: str) -> Any:
@@ -535,6 +558,7 @@ def apply_overrides_many(
     by_name = [{s.name: s for s in specs} for specs in all_specs]
     changes: list[dict[str, Any]] = [{} for _ in targets]
     typed: list[dict[str, str]] = [{} for _ in targets]
+    given: list[dict[str, Any]] = [{} for _ in targets]
     for key, value in overrides.items():
         hit = next(
             (
@@ -554,8 +578,9 @@ def apply_overrides_many(
             )
         changes[i][name] = _si_value(names[name], key, value, in_degrees, what)
         typed[i][name] = key
+        given[i][name] = value
     out = []
-    for target, change, keys in zip(targets, changes, typed, strict=True):
+    for target, change, keys, values in zip(targets, changes, typed, given, strict=True):
         if not change:
             out.append(target)
             continue
@@ -563,7 +588,7 @@ def apply_overrides_many(
             out.append(dataclasses.replace(target, **change))
         except _RuleError as exc:
             new = _unchecked_replace(target, change)
-            raise _RuleError(what, exc.rule, new, keys) from None
+            raise _RuleError(what, exc.rule, new, keys, values) from None
         except ParamError as exc:
             raise ParamError(what, exc.key, exc.problem, exc.value) from None
     return tuple(out)

@@ -124,14 +124,15 @@ def test_missing_file_and_bad_set(tmp_path):
 
 
 def test_diverging_run_keeps_log_and_states_reason(tmp_path):
-    # A pitch loop with the wrong sign: the aircraft departs and the run must say why.
+    # The elevator held at 20-25 deg trailing edge down (nose-down; a pitch gain of the wrong
+    # sign is now bad input): the aircraft dives and the run must say why.
     out = tmp_path / "div"
     proc = _cli(
         str(LOITER),
         "--set",
-        "autopilot.altitude.kp_theta=-4",
+        "autopilot.altitude.elevator_min_deg=20",
         "--set",
-        "autopilot.altitude.ki_theta_ps=0",
+        "autopilot.altitude.elevator_max_deg=25",
         "--duration",
         "120",
         "--no-plots",

@@ -1,21 +1,31 @@
-"""Design-condition checker (guidance/design.py) and the check-design CLI (sim/check_design.py).
+"""Design-condition checkers (guidance/design.py, autopilot/design.py) and the check-design CLI
+(yak54sim/check_design.py).
 
-Expected numbers are worked by hand from the printed formulas with g = 9.81 m/s^2.
+Expected numbers are worked by hand from the printed formulas with g = 9.81 m/s^2; the thesis's
+printed figures come from core/thesis.py.
 """
 
 from __future__ import annotations
 
+import ast
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from autopilot.design import check as check_roll
+from autopilot.registry import roll_names
+from core import thesis
 from guidance.design import DesignInputError, check, laws
 from guidance.registry import names
+from yak54sim.check_design import laws as all_laws
 from yak54sim.check_design import main
+
+ROOT = Path(__file__).resolve().parents[1]
 
 G = 9.81
 
@@ -33,7 +43,8 @@ def test_rta_bounds_reproduce_4_16_and_4_17() -> None:
 def test_rta_reports_printed_bounds_that_differ() -> None:
     rep = check("rta")
     printed = {d.quantity: d for d in rep.discrepancies}
-    assert printed["K_R"].printed == 2.1888 and printed["k_r"].printed == 1.7658  # section 4.2.2
+    assert printed["K_R"].printed == thesis.RTA_K_R == 2.1888  # section 4.2.2
+    assert printed["k_r"].printed == thesis.RTA_SMALL_K_R == 1.7658
     assert printed["K_R"].computed == pytest.approx(1.751786, abs=5e-5)
     text = rep.format()
     assert "2.1888" in text and "1.75179" in text and "1.7658" in text and "0.645395" in text
@@ -50,7 +61,8 @@ def test_pigc_bounds_reproduce_5_14_and_5_15() -> None:
     assert rep.bound("K_R") == pytest.approx(2.002041, abs=5e-5)  # 9.81 / (28 * 0.35 * 0.5)
     assert rep.bound("k_r") == pytest.approx(0.737594, abs=5e-5)  # 9.81 / (38 * 0.35)
     printed = {d.quantity: d.printed for d in rep.discrepancies}
-    assert printed["K_R"] == 0.9335 and printed["k_r"] == 0.7568  # section 5.2.1.1
+    assert printed["K_R"] == thesis.PIGC_K_R == 0.9335  # section 5.2.1.1
+    assert printed["k_r"] == thesis.PIGC_SMALL_K_R == 0.7568
     # (5.8) at y = 0, chi_E = 0, phi = pi/4 is alpha beta g = 0.130473; the y-term adds at most
     # 2 V_max^2 alpha beta^2 max_u u/(1+u^2)^2 = 0.174634, so 0.1305 <= C <= 0.3052.
     c = rep.bound("C_envelope")
@@ -121,43 +133,103 @@ def test_manifold3d_6_22() -> None:
 
 
 def test_sta_appendix_b_gains_pass_and_lambda_bound() -> None:
-    rep = check("sta", {"k": 1.75, "gamma": 0.35, "lam": 0.55})  # Appendix B, aileron in rad
-    assert rep.bound("k_s") == pytest.approx(320.76, abs=1e-3)  # (B.31), V = 30 m/s
-    assert rep.bound("K_S") == pytest.approx(487.9116, abs=1e-3)  # (B.32), V = 37 m/s
+    rep = check_roll("sta", {"k": 1.75, "gamma": 0.35, "lam": 0.55})  # Appendix B, aileron in rad
+    assert rep.bound("k_s") == pytest.approx(thesis.K_S_B31, abs=1e-3)  # (B.31), V = 30 m/s
+    assert rep.bound("K_S") == pytest.approx(thesis.K_S_B32, abs=1e-3)  # (B.32), V = 37 m/s
     # (2.40): C = 182.4847 + 5 deg * 184.6152 = 198.595415 (the thesis prints 192.1511 = U_S 3 deg)
     assert rep.bound("C") == pytest.approx(198.595415, abs=1e-5)
-    assert {d.quantity: d.printed for d in rep.discrepancies}["C"] == 192.1511
+    assert (
+        {d.quantity: d.printed for d in rep.discrepancies}["C"] == thesis.C_APPENDIX_B == 192.1511
+    )
     # (2.42): sqrt(2 (k_s K + C) K_S (1+g) / ((k_s K - C) k_s^2 (1-g))) = 0.203145
     assert rep.bound("lambda_min") == pytest.approx(0.203145, abs=1e-5)
     # with the printed C = 192.1511 imposed: 0.200509
-    rep_c = check("sta", {"k": 1.75, "gamma": 0.35, "lam": 0.55, "c_bound": 192.1511})
+    rep_c = check_roll("sta", {"k": 1.75, "gamma": 0.35, "lam": 0.55, "c_bound": 192.1511})
     assert rep_c.bound("lambda_min") == pytest.approx(0.200509, abs=1e-5)
     # (5.26): gamma < 13.368 / (320.76 * 5 deg) = 0.477572
     assert rep.bound("gamma_max") == pytest.approx(0.477572, abs=1e-5)
     assert rep.passed
-    assert not check("sta", {"k": 0.5, "gamma": 0.35, "lam": 0.55}).condition("(2.41)").passed
+    assert not check_roll("sta", {"k": 0.5, "gamma": 0.35, "lam": 0.55}).condition("(2.41)").passed
 
 
 def test_bad_input() -> None:
     with pytest.raises(DesignInputError, match="unknown law"):
         check("no_such_law")
-    with pytest.raises(DesignInputError, match="no parameter"):
+    with pytest.raises(DesignInputError, match="r3_rad: unknown parameter of guidance law 'rta'"):
         check("rta", {"r3_rad": 1.0})
-    with pytest.raises(DesignInputError, match="not a number"):
+    with pytest.raises(DesignInputError, match="r1_rad = 'fast': must be a number"):
         check("pigc", {"r1_rad": "fast"})
     with pytest.raises(DesignInputError, match="no sliding-mode design conditions"):
         check("pd")
+    with pytest.raises(DesignInputError, match="unknown roll autopilot"):
+        check_roll("pid")
+    with pytest.raises(DesignInputError, match="'lead_lag' has no design conditions"):
+        check_roll("lead_lag")
+
+
+@pytest.mark.parametrize(
+    ("law", "overrides", "message"),
+    [
+        # the checker's options are Params too: range, type and choices checked alike
+        ("rta", {"c_region": "nowhere"}, "c_region = 'nowhere': must be one of 'envelope'"),
+        ("rta", {"y_max_m": -1.0}, "y_max_m = -1.0: must be > 0 and <= 100000 (m)"),
+        ("sigma_p", {"sigma_p_min": 0.0}, "sigma_p_min = 0.0: must be > 0"),
+        ("manifold3d", {"gamma": 2.0}, "gamma = 2.0: must be > 0 and < 2"),
+        ("rta", {"v_min_mps": 40.0}, "v_min_mps = 40.0: must be <= v_max_mps = 38.0"),
+        ("rta", {"phi_max_deg": 100}, "phi_max_deg = 100: must be > 0 and < 90 (deg)"),
+        ("sta", {"gamma": 2}, "gamma = 2: must be > 0 and < 1"),
+        ("sta", {"v_max_mps": 20.0}, "v_max_mps = 20.0: must be >= v_min_mps = 30.0"),
+        ("sta", {"delta_a_max_deg": -5}, "delta_a_max_deg = -5: must be > 0 and <= 50 (deg)"),
+    ],
+)
+def test_parameters_and_options_are_range_checked(law, overrides, message) -> None:
+    checker = check_roll if law in roll_names() else check
+    with pytest.raises(DesignInputError) as info:
+        checker(law, overrides)
+    assert message in str(info.value)
 
 
 def test_degree_keys_map_to_radian_fields() -> None:
-    rep = check("rta", {"r1_deg": "35", "r2_deg": 10})
+    rep = check("rta", {"r1_deg": 35, "r2_deg": 10.0})
     params = dict(rep.params)
     assert params["r1_rad"] == pytest.approx(math.radians(35.0))
     assert params["r2_rad"] == pytest.approx(math.radians(10.0))
+    # strings are not numbers, in the checker as in every other command
+    with pytest.raises(DesignInputError, match="r1_deg = '35': must be a number"):
+        check("rta", {"r1_deg": "35"})
 
 
-def test_laws_lists_registry_and_sta() -> None:
-    assert laws() == names() + ["sta"]
+def test_laws_lists_registry_and_roll_autopilots() -> None:
+    assert laws() == names()
+    assert all_laws() == names() + roll_names()
+
+
+def test_report_prints_each_allowed_range() -> None:
+    text = check("rta").format()
+    assert "r1_rad = 0.610865" in text
+    assert "(allowed: >= 0 and <= 1.5708 (rad); as r1_deg: >= 0 and <= 90 (deg))" in text
+    assert "c_region = envelope" in text and "one of 'envelope', 'sliding'" in text
+    text = check_roll("sta").format()
+    assert "gamma = 0.65" in text and "(allowed: > 0 and < 1)" in text
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out.add(node.module.split(".")[0])
+    return out
+
+
+def test_guidance_design_does_not_import_autopilot_and_core_design_is_stdlib() -> None:
+    assert "autopilot" not in _imports(ROOT / "guidance" / "design.py")
+    assert "autopilot" not in _imports(ROOT / "guidance" / "registry.py")
+    for name in ("design.py", "thesis.py", "params.py"):
+        found = _imports(ROOT / "core" / name) - {"__future__", "core"}
+        assert found <= set(sys.stdlib_module_names), (name, found)
 
 
 # ---------------------------------------------------------------- CLI
@@ -166,7 +238,7 @@ def test_laws_lists_registry_and_sta() -> None:
 def test_cli_list(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["--list"]) == 0
     listed = capsys.readouterr().out.split()
-    assert listed == names() + ["sta"]
+    assert listed == names() + roll_names()
 
 
 def test_cli_pass(capsys: pytest.CaptureFixture[str]) -> None:
@@ -184,7 +256,17 @@ def test_cli_violating_set(capsys: pytest.CaptureFixture[str]) -> None:
 
 @pytest.mark.parametrize(
     "argv",
-    [["no_such_law"], ["rta", "--set", "bogus=1"], ["rta", "--set", "r1_rad"], [], ["pd"]],
+    [
+        ["no_such_law"],
+        ["rta", "--set", "bogus=1"],
+        ["rta", "--set", "r1_rad"],
+        [],
+        ["pd"],
+        ["sta", "--set", "gamma=2"],
+        ["rta", "--set", "r1_deg=[1, 2"],
+        ["rta", "--scenario", "x.yaml"],
+        ["--scenario", "no_such_file.yaml"],
+    ],
 )
 def test_cli_bad_input_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:
@@ -204,3 +286,52 @@ def test_cli_subprocess_unknown_law() -> None:
     assert proc.returncode == 2
     assert "unknown law 'no_such_law'" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_cli_sta_with_appendix_b_gains(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["sta", "--set", "k=1.75", "--set", "gamma=0.35", "--set", "lam=0.55"]) == 0
+    out = capsys.readouterr().out
+    assert "design conditions for 'sta': PASS" in out and "k_s = 320.76" in out
+
+
+def test_cli_values_are_yaml_like_run_scenario(capsys: pytest.CaptureFixture[str]) -> None:
+    # 1e-1 is a float (YAML 1.1 alone would read a string), true a boolean
+    assert main(["rta", "--set", "c_bound=1e-1", "--set", "feedforward=true"]) in (0, 1)
+    out = capsys.readouterr().out
+    assert "c_bound = 0.1" in out and "feedforward = true" in out
+    assert main(["rta", "--set", "feedforward=1"]) == 2
+    assert "feedforward = 1: must be true or false" in capsys.readouterr().err
+
+
+def _scenario(tmp_path: Path, fillet: float, wind: float = 0.0) -> Path:
+    p = tmp_path / "turns.yaml"
+    p.write_text(
+        "name: turns\nduration_s: 10\n"
+        "mission: {waypoints: {points_ne_m: [[0, 0], [1000, 0], [1000, 1000]], "
+        f"fillet_radius_m: {fillet}}}}}\nwind: {{speed_mps: {wind}}}\n"
+        "guidance: {law: manifold3d}\n"
+        "autopilot: {roll: {law: sta, params: {k: 1.75, gamma: 0.35, lam: 0.55}}}\n"
+    )
+    return p
+
+
+def test_cli_scenario_turns(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # 80 m fillet at 33 m/s: atan(33^2 / (9.81 * 80)) = 54.22 deg > 45 deg
+    assert main(["--scenario", str(_scenario(tmp_path, 80))]) == 1
+    out = capsys.readouterr().out
+    assert "design conditions for 'manifold3d': PASS" in out
+    assert "design conditions for 'sta': PASS" in out
+    line = next(x for x in out.splitlines() if "corner 1" in x)
+    assert "needs 54.2 deg of bank at 33.0 m/s" in line and "phi_max = 45.0 deg" in line
+    assert line.endswith("-> FAIL")
+    # 120 m: atan(1089 / 1177.2) = 42.77 deg fits; with 4 m/s of wind V = 37: 49.31 deg does not
+    assert main(["--scenario", str(_scenario(tmp_path, 120))]) == 0
+    assert "needs 42.8 deg of bank" in capsys.readouterr().out
+    assert main(["--scenario", str(_scenario(tmp_path, 120, 4.0))]) == 1
+    assert "needs 49.3 deg of bank at 37.0 m/s" in capsys.readouterr().out
+    # --set goes to the scenario, as for run-scenario
+    path = str(_scenario(tmp_path, 80))
+    assert main(["--scenario", path, "--set", "guidance.params.phi_max_deg=60"]) == 0
+    assert main(["--scenario", path, "--set", "guidance.params.phi_max_deg=90"]) == 2
+    err = capsys.readouterr().err
+    assert "guidance.params.phi_max_deg = 90: must be > 0 and < 90 (deg)" in err

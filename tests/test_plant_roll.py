@@ -13,6 +13,7 @@ import math
 import numpy as np
 import pytest
 
+from core import thesis
 from sim.plant import FT, InitialConditions, Plant
 
 RHO_650 = 1.1504
@@ -31,18 +32,18 @@ def test_density_hand_worked():
 
 
 @pytest.mark.parametrize(
-    ("v", "thesis", "hand"),
+    ("v", "printed", "hand"),
     [
         # (B.31): k_s = rho V^2 S b Cl_da / (2 Ixx) = 1.1504*900*0.8*2*0.3707/(2*0.9572) = 320.77
-        (30.0, 320.76, 320.77),
+        (thesis.ROLL_V_MIN_MPS, thesis.K_S_B31, 320.77),
         # (B.32): K_S at 37 m/s = 320.77 * (37/30)^2 = 487.92
-        (37.0, 487.9116, 487.92),
+        (thesis.ROLL_V_MAX_MPS, thesis.K_S_B32, 487.92),
     ],
 )
-def test_roll_control_power_b(plant, v, thesis, hand):
+def test_roll_control_power_b(plant, v, printed, hand):
     """b(t,x) = d(pdot)/d(delta_a) (eqs. B.14, B.29, 5.24) measured on the model."""
     b = plant.measure_roll_control_power(v)
-    assert b == pytest.approx(thesis, rel=0.10)  # the issue's bound
+    assert b == pytest.approx(printed, rel=0.10)  # the issue's bound
     assert b == pytest.approx(hand, rel=0.002)  # the geometry above, exactly
 
 

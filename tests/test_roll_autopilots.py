@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from autopilot.base import RollAutopilot, RollInput
 from autopilot.registry import make_roll_autopilot, roll_names, roll_params_class
 from autopilot.roll import LeadLagAutopilot, SMC1Autopilot, STAAutopilot
+from core import thesis
 from reduced.lateral_model import (
     LateralModel,
     LateralParams,
@@ -226,8 +227,8 @@ def test_odd_symmetry(name, seq):
 def test_model_roll_power_matches_b31_b32():
     # (B.31)-(B.32): k_s = 320.76 at 30 m/s, K_S = 487.9116 at 37 m/s (rad/s^2 per rad).
     a = LateralParams()
-    assert a.a1_delta(30.0) == pytest.approx(320.76, rel=1e-4)
-    assert a.a1_delta(37.0) == pytest.approx(487.9116, rel=1e-4)
+    assert a.a1_delta(thesis.ROLL_V_MIN_MPS) == pytest.approx(thesis.K_S_B31, rel=1e-4)
+    assert a.a1_delta(thesis.ROLL_V_MAX_MPS) == pytest.approx(thesis.K_S_B32, rel=1e-4)
 
 
 def test_model_derivatives_hand_values():
@@ -330,8 +331,13 @@ def test_sta_radian_reading_of_table_5_2_limit_cycles():
 
 def test_chapter5_sign_of_s_a_is_unstable():
     # s_a = C_s phi_E + p with phi_E = phi_ref - phi (5.16) is c_s -> -c_s in (B.27):
-    # the roll angle runs away from phi_ref; (B.27)'s sign converges (test above).
-    r = _step("sta", duration=3.0, c_s=-10.0)
+    # the roll angle runs away from phi_ref; (B.27)'s sign converges (test above). The Params
+    # reject c_s <= 0 (this is why), so the demonstration sets it past the check.
+    with pytest.raises(ValueError, match="c_s = -10.0: must be > 0"):
+        make_roll_autopilot("sta", {"c_s": -10.0})
+    params = STAAutopilot.Params()
+    object.__setattr__(params, "c_s", -10.0)
+    r = simulate_roll(STAAutopilot(params), 10 * D, 3.0)
     assert np.max(np.abs(r["phi_rad"] - 10 * D)) > 30 * D
 
 

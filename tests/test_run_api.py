@@ -54,13 +54,14 @@ def test_guidance_synchronous_with_the_4hz_gps():
 
 
 def test_perturbing_the_initial_state_moves_the_defaulted_references():
-    """The altitude and airspeed references default to the initial state (scenario schema);
-    a perturbation of the initial state must behave like --set, not keep the old references."""
+    """The altitude and airspeed references default to the initial state (a null reference,
+    resolved by Scenario.references()); a perturbation of the initial state must behave like
+    --set, not keep the old references."""
     sc = load_scenario(ROOT / "scenarios" / "straight_offset.yaml")
     p = perturb(sc, {"initial.altitude_m": 300.0, "initial.airspeed_mps": 38.0})
     q = load_scenario(
         ROOT / "scenarios" / "straight_offset.yaml",
         ["initial.altitude_m=300", "initial.airspeed_mps=38"],
     )
-    assert (p.autopilot.altitude_ref_m, p.autopilot.airspeed_ref_mps) == (300.0, 38.0)
+    assert p.references() == (300.0, 38.0)
     assert p == q

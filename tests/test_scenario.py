@@ -1,5 +1,6 @@
-"""Scenario schema (sim/scenario.py): shipped files validate, errors name file and key, --set
-overrides, perturb, YAML round trip, deg<->rad at the boundary, generated docs up to date."""
+"""Scenario schema (sim/scenario/): shipped files validate, errors name file and key, --set
+overrides, perturb, YAML round trip, deg<->rad at the boundary, duplicate keys, the shear cap,
+turn warnings, the plant: section, generated docs up to date."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core import units
@@ -18,6 +19,7 @@ from sim.scenario import (
     ScenarioError,
     load_scenario,
     perturb,
+    resolved_yaml,
     scenario_from_dict,
     schema_markdown,
 )
@@ -169,9 +171,41 @@ def test_missing_required_key(tmp_path):
         ("rates.guidance_hz=3", "rates.guidance_hz: guidance_hz = 3 must be an integer divisor"),
         ("sensors.gps.rate_hz=3", "sensors.gps.rate_hz: rate_hz = 3 must be an integer divisor"),
         ("guidance.law=sigma_q", "guidance.law: unknown guidance law 'sigma_q'"),
-        ("guidance.params.k_q=1", "guidance.params.k_q: unknown parameter of guidance law"),
-        ("guidance.params.k_p=fast", "guidance.params.k_p: k_p = 'fast': must be a number"),
-        ("guidance.params.phi_max_deg=100", "guidance.params.phi_max_deg: "),
+        (
+            "guidance.params.k_q=1",
+            "guidance.params.k_q: unknown parameter of guidance law 'sigma_p'; did you mean 'k_p'?",
+        ),
+        ("guidance.params.k_p=fast", "guidance.params.k_p = 'fast': must be a number"),
+        (
+            "guidance.params.phi_max_deg=100",
+            "guidance.params.phi_max_deg = 100: must be > 0 and < 90 (deg)",
+        ),
+        (
+            "guidance.params.phi_max_rad=2",
+            "guidance.params.phi_max_rad = 2: must be > 0 and < 1.5708 (rad)",
+        ),
+        (
+            "autopilot.roll.params.delta_a_max_deg=-5",
+            "autopilot.roll.params.delta_a_max_deg = -5: must be > 0 and <= 50 (deg)",
+        ),
+        ("autopilot.roll.params.gamma=2", "autopilot.roll.params.gamma = 2: must be > 0 and < 1"),
+        (
+            "autopilot.airspeed={throttle_min: 0.8, throttle_max: 0.5}",
+            "autopilot.airspeed.throttle_min = 0.8: must be <= throttle_max = 0.5",
+        ),
+        (
+            "autopilot.altitude.theta_max_deg=-20",
+            "autopilot.altitude.theta_max_deg = -20: must be >= theta_min_deg = -10.0",
+        ),
+        ("autopilot.yaw_damper.k_r_s=true", "autopilot.yaw_damper.k_r_s = true: must be a number"),
+        (
+            "sensors.ahrs.attitude_noise_std_deg=20",
+            "sensors.ahrs.attitude_noise_std_deg = 20: must be >= 0 and <= 10 (deg)",
+        ),
+        ("sensors.gps.rate_hz=4.0", "sensors.gps.rate_hz = 4.0: must be an integer"),
+        ("plant.cy0=0.5", "plant.cy0 = 0.5: must be >= -0.1 and <= 0.1"),
+        ("plant.cy00=0", "plant.cy00: unknown key; did you mean 'cy0'?"),
+        ("autopilot.altitude_ref_m=5", "autopilot.altitude_ref_m = 5: must be >= 20"),
         ("autopilot.roll.law=pid", "autopilot.roll.law: unknown roll autopilot 'pid'"),
         ("autopilot.roll.params.lamda=3", "autopilot.roll.params.lamda: unknown parameter"),
         ("autopilot.altitude.kp=1", "autopilot.altitude.kp: unknown parameter"),
@@ -253,9 +287,13 @@ def test_bad_set_syntax(tmp_path):
 
 def test_references_default_to_initial_state():
     s = scenario_from_dict({**MINIMAL, "initial": {"altitude_m": 200, "airspeed_mps": 30}})
-    assert (s.autopilot.altitude_ref_m, s.autopilot.airspeed_ref_mps) == (200.0, 30.0)
+    assert s.references() == (200.0, 30.0)
+    assert (s.autopilot.altitude_ref_m, s.autopilot.airspeed_ref_mps) == (None, None)
     s = scenario_from_dict({**MINIMAL, "autopilot": {"altitude_ref_m": 180}})
-    assert (s.autopilot.altitude_ref_m, s.autopilot.airspeed_ref_mps) == (180.0, 33.0)
+    assert s.references() == (180.0, 33.0)
+    # explicit: a null reference follows the initial state, also in the resolved YAML
+    assert "altitude_ref_m" not in s.to_yaml().replace("altitude_ref_m: 180", "")
+    assert perturb(s, {"autopilot.altitude_ref_m": None}).references() == (150.0, 33.0)
 
 
 def test_perturb_returns_new_validated_scenario():
@@ -350,7 +388,7 @@ def test_deg_to_rad_hand_worked():
 
 def test_docs_scenarios_md_up_to_date():
     assert DOC_PATH.read_text() == schema_markdown(), (
-        "docs/scenarios.md is stale: run `python -m sim.scenario --doc`"
+        "docs/scenarios.md is stale: run `yak54sim docs`"
     )
 
 
@@ -390,18 +428,18 @@ def test_plant_ic_builds_initial_conditions():
     assert (ic.east_m, ic.home_lat_deg, ic.altitude_m) == (200.0, 33.6, 150.0)
 
 
-def test_module_cli_doc_and_validate(tmp_path, capsys):
-    from sim.scenario import main
+def test_docs_generated_by_yak54sim_docs_and_resolved_yaml(tmp_path, capsys):
+    from yak54sim.docs import PAGES
+    from yak54sim.docs import main as docs_main
 
-    out = tmp_path / "scenarios.md"
-    assert main(["--doc", "--out", str(out)]) == 0
-    assert out.read_text() == schema_markdown()
-    assert "wrote" in capsys.readouterr().out
-    assert main([str(ROOT / "scenarios" / "loiter.yaml"), "--set", "seed=5"]) == 0
-    printed = capsys.readouterr().out
-    assert yaml.safe_load(printed)["seed"] == 5
-    assert main([str(tmp_path / "missing.yaml")]) == 2
-    assert "no such scenario file" in capsys.readouterr().err
+    assert PAGES["docs/scenarios.md"] == "sim.scenario:schema_markdown"
+    assert docs_main(["--out", str(tmp_path), "--quiet"]) == 0
+    assert (tmp_path / "docs" / "scenarios.md").read_text() == schema_markdown()
+    text = resolved_yaml(ROOT / "scenarios" / "loiter.yaml", ["seed=5"])
+    assert yaml.safe_load(text)["seed"] == 5
+    with pytest.raises(ScenarioError, match="no such scenario file"):
+        resolved_yaml(tmp_path / "missing.yaml")
+    assert not (ROOT / "sim" / "scenario" / "__main__.py").exists()
 
 
 @given(st.floats(-100.0, 100.0, allow_nan=False))
@@ -456,3 +494,275 @@ def test_round_trip_with_every_option():
     assert s.wind_params().gusts[1].vertical and s.wind_params().shear.reference_altitude_m == 50
     _, schedule = s.mission()
     assert [c.at_s for c in schedule] == [50.0, 70.0]
+
+
+# ---- duplicate keys ----------------------------------------------------------------------
+
+
+def test_duplicate_key_is_an_error_naming_both_lines(tmp_path):
+    text = "name: x\nduration_s: 10\nwind:\n  speed_mps: 4\n  from_deg: 30\n  speed_mps: 6\n"
+    text += "mission: {orbit: {radius_m: 400}}\n"
+    msg = error_of(write(tmp_path, text))
+    assert msg == (
+        f"{tmp_path / 'bad.yaml'}: line 6: duplicate key 'speed_mps' (first given at line 4); "
+        "a key may appear only once in a mapping"
+    )
+    top = "name: x\nduration_s: 10\nmission: {orbit: {radius_m: 400}}\nduration_s: 20\n"
+    assert "line 4: duplicate key 'duration_s' (first given at line 2)" in error_of(
+        write(tmp_path, top)
+    )
+
+
+def test_duplicate_key_in_a_flow_mapping_and_in_set(tmp_path):
+    p = write(
+        tmp_path, "name: x\nduration_s: 10\nmission: {orbit: {radius_m: 400, radius_m: 300}}\n"
+    )
+    assert "line 3: duplicate key 'radius_m'" in error_of(p)
+    ok = write(tmp_path, yaml.safe_dump(MINIMAL), "ok.yaml")
+    msg = error_of(ok, ["wind={speed_mps: 3, speed_mps: 4}"])
+    assert "--set 'wind={speed_mps: 3, speed_mps: 4}': value is not valid YAML" in msg
+    assert "duplicate key 'speed_mps'" in msg
+
+
+def test_yaml_merge_keys_are_not_duplicates(tmp_path):
+    text = (
+        "name: x\nduration_s: 10\nmission: {orbit: {radius_m: 400}}\n"
+        "base: &b {speed_mps: 3, from_deg: 10}\n"
+    )
+    # '<<' may override merged keys (YAML merge): not a duplicate; 'base' is then unknown
+    text += "wind:\n  <<: *b\n  speed_mps: 5\n"
+    assert "base: unknown key" in error_of(write(tmp_path, text))
+
+
+# ---- shear cap -------------------------------------------------------------------------
+
+
+def _shear(gradient, speed=5.0, ref=0.0, altitude=150.0):
+    return {
+        **MINIMAL,
+        "initial": {"altitude_m": altitude},
+        "wind": {
+            "speed_mps": speed,
+            "shear": {"gradient_mps_per_m": gradient, "reference_altitude_m": ref},
+        },
+    }
+
+
+def test_shear_cannot_push_the_wind_past_the_cap():
+    # band: ground to 100 m above the highest altitude flown (150 m): 0..250 m
+    # 5 + 0.1 * 250 = 30 m/s: just at the cap
+    assert scenario_from_dict(_shear(0.1)).wind.speed_at(250.0) == pytest.approx(30.0)
+    with pytest.raises(ScenarioError) as info:
+        scenario_from_dict(_shear(0.101))
+    assert str(info.value) == (
+        "<dict>: wind.shear.gradient_mps_per_m = 0.101: with wind.speed_mps = 5 at "
+        "reference_altitude_m = 0 the wind reaches 30.2 m/s at 250 m above home; the steady "
+        "wind with shear must stay <= 30 m/s from the ground to 100 m above the highest "
+        "altitude flown (0-250 m)"
+    )
+    # a negative gradient with a high reference: 25 + 0.05 * 150 = 32.5 m/s at the ground
+    with pytest.raises(ScenarioError, match="reaches 32.5 m/s at 0 m above home"):
+        scenario_from_dict(_shear(-0.05, speed=25.0, ref=150.0))
+    # the band follows the flight altitude: at 1000 m the same shear is too strong
+    with pytest.raises(ScenarioError, match="at 1100 m above home"):
+        scenario_from_dict(_shear(0.03, altitude=1000.0))
+    scenario_from_dict(_shear(0.03, altitude=150.0))
+
+
+@given(
+    st.floats(-0.5, 0.5, allow_nan=False),
+    st.floats(0.0, 30.0, allow_nan=False),
+    st.floats(0.0, 500.0, allow_nan=False),
+)
+def test_shear_accepted_iff_the_wind_stays_within_the_cap(gradient, speed, ref):
+    top = 150.0 + 100.0
+    peak = max(max(0.0, speed + gradient * (h - ref)) for h in (0.0, top))
+    try:
+        s = scenario_from_dict(_shear(gradient, speed, ref))
+    except ScenarioError:
+        assert peak > 30.0
+    else:
+        assert peak <= 30.0
+        assert max(s.wind.speed_at(h) for h in (0.0, 75.0, 150.0, top)) <= 30.0
+
+
+# ---- turn warnings ----------------------------------------------------------------------
+
+
+def _waypoints(fillet=None, wind=0.0, **extra):
+    w = {"points_ne_m": [[0, 0], [1000, 0], [1000, 1000]]}
+    if fillet is not None:
+        w["fillet_radius_m"] = fillet
+    return {**MINIMAL, "mission": {"waypoints": w}, "wind": {"speed_mps": wind}, **extra}
+
+
+def test_default_fillet_too_tight_for_phi_max_warns_at_load():
+    s = scenario_from_dict(_waypoints())
+    # atan(33^2 / (9.81 * 80)) = atan(1.38761) = 54.2212 deg > 45 deg;
+    # 45 deg fits R >= 33^2 / 9.81 = 111 m
+    assert s.warnings == (
+        "mission.waypoints.fillet_radius_m = 80, corner 1: needs 54.2 deg of bank at 33.0 m/s "
+        "ground speed (airspeed 33 + steady wind 0.0 m/s, bank = atan(V^2/(g R))), more than "
+        "the guidance law's phi_max = 45.0 deg: expect an overshoot (a radius of at least 111 m "
+        "fits)",
+    )
+    (turn,) = s.turns()
+    assert math.degrees(turn.bank_rad) == pytest.approx(54.2212, abs=1e-4)
+    assert not turn.fits
+
+
+def test_turn_warning_follows_wind_airspeed_and_phi_max():
+    assert scenario_from_dict(_waypoints(120)).warnings == ()  # 42.8 deg
+    assert "needs 49.3 deg" in scenario_from_dict(_waypoints(120, wind=4.0)).warnings[0]
+    faster = _waypoints(120, autopilot={"airspeed_ref_mps": 38})
+    assert "at 38.0 m/s" in scenario_from_dict(faster).warnings[0]
+    wider = _waypoints(80, guidance={"params": {"phi_max_deg": 60}})
+    assert scenario_from_dict(wider).warnings == ()
+    orbit = {**MINIMAL, "mission": {"orbit": {"radius_m": 60}}}
+    assert scenario_from_dict(orbit).warnings[0].startswith("mission.orbit.radius_m = 60, orbit:")
+    sched = {
+        **MINIMAL,
+        "mission": {
+            "orbit": {"radius_m": 400},
+            "schedule": [{"at_s": 5, "orbit": {"radius_m": 90}}],
+        },
+    }
+    assert scenario_from_dict(sched).warnings[0].startswith("mission.schedule[0].orbit.radius_m")
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.name)
+def test_shipped_scenarios_have_no_warnings(path):
+    assert load_scenario(path).warnings == ()
+
+
+# ---- plant: section -----------------------------------------------------------------------
+
+
+def test_plant_section_fills_the_plant_params_record():
+    from sim.plant_params import PlantParams
+
+    assert scenario_from_dict(MINIMAL).plant_params() == PlantParams()
+    s = perturb(scenario_from_dict(MINIMAL), {"plant.cy0": 0.0, "plant.mass_scale": 1.2})
+    assert s.plant_params() == PlantParams(cy0=0.0, mass_scale=1.2)
+    assert s.plant_params().changed() == {"cy0": 0.0, "mass_scale": 1.2}
+    assert yaml.safe_load(s.to_yaml())["plant"]["cy0"] == 0.0
+    with pytest.raises(ScenarioError, match=r"plant.servo_delay_s = 0.5: must be >= 0 and <= 0.2"):
+        perturb(s, {"plant.servo_delay_s": 0.5})
+
+
+# ---- where things are defined once ------------------------------------------------------
+
+
+def test_hold_gains_live_beside_the_plant_and_apply():
+    import sim.scenario.model as model
+    from sim.airframe import YAK54_HOLD_GAINS
+
+    assert not hasattr(model, "YAK54_HOLD_GAINS")
+    s = scenario_from_dict(MINIMAL)
+    assert s.altitude_params().kp_h_radpm == YAK54_HOLD_GAINS["altitude"]["kp_h_radpm"]
+    assert s.airspeed_params().ki_per_m == YAK54_HOLD_GAINS["airspeed"]["ki_per_m"]
+    s = scenario_from_dict({**MINIMAL, "autopilot": {"altitude": {"kp_h_radpm": 0.02}}})
+    assert s.altitude_params().kp_h_radpm == 0.02
+
+
+def test_initial_defaults_are_the_plant_initial_conditions():
+    from sim.plant import InitialConditions
+
+    assert InitialConditions(**scenario_from_dict(MINIMAL).plant_ic()) == InitialConditions()
+
+
+# ---- a scenario and its resolved YAML behave alike under every perturbation ---------------
+
+
+def _leaf_keys(data, prefix=""):
+    if isinstance(data, dict):
+        for k, v in data.items():
+            yield from _leaf_keys(v, f"{prefix}{k}.")
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            yield from _leaf_keys(v, f"{prefix}{i}.")
+    else:
+        yield prefix[:-1]
+
+
+_FULL = ROOT / "scenarios" / "gust_shear.yaml"
+_BASE = load_scenario(_FULL)
+_KEYS = sorted(
+    set(_leaf_keys(_BASE.to_dict()))
+    | {
+        "autopilot.altitude_ref_m",
+        "autopilot.airspeed_ref_mps",
+        "guidance.params.k_p",
+        "guidance.params.phi_max_deg",
+        "autopilot.altitude.theta_max_deg",
+        "autopilot.roll.params.gamma",
+        "wind.turbulence.wind_at_20ft_mps",
+    }
+)
+_WILD = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-10, 500),
+    st.floats(-1000.0, 1000.0, allow_nan=False),
+    st.sampled_from(["sta", "rta", "pigc", "cw", "dryden", "x"]),
+)
+
+
+def _current(key):
+    node = _BASE.to_dict()
+    for part in key.split("."):
+        if isinstance(node, list):
+            node = node[int(part)]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
+            return None
+    return node
+
+
+def _value_for(key):
+    """Mostly plausible values (the current one scaled a little, for numbers), sometimes wild
+    ones, so that both accepted and rejected perturbations are drawn."""
+    now = _current(key)
+    if isinstance(now, bool) or now is None or isinstance(now, str):
+        return st.one_of(st.just(now), _WILD)
+    near = st.floats(0.5, 1.5).map(lambda f: now * f) | st.floats(-20.0, 20.0).map(
+        lambda d: now + d
+    )
+    if isinstance(now, int):
+        near = near.map(round)
+    return st.one_of(near, near, near, _WILD)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.data())
+def test_scenario_and_its_resolved_yaml_perturb_alike(data):
+    keys = data.draw(st.lists(st.sampled_from(_KEYS), min_size=1, max_size=3, unique=True))
+    changes = {k: data.draw(_value_for(k), label=k) for k in keys}
+    resolved = scenario_from_dict(yaml.safe_load(_BASE.to_yaml()), source=_BASE.source)
+    assert resolved == _BASE
+    outcomes = []
+    for s in (_BASE, resolved):
+        try:
+            p = perturb(s, changes)
+        except ScenarioError as exc:
+            outcomes.append(("error", exc.errors))
+        else:
+            outcomes.append(
+                (
+                    p.to_dict(),
+                    p.references(),
+                    p.altitude_params(),
+                    p.airspeed_params(),
+                    p.guidance_overrides(),
+                    p.warnings,
+                )
+            )
+    assert outcomes[0] == outcomes[1]
+
+
+def test_perturbing_the_initial_altitude_moves_the_reference_in_both():
+    # issue 7: load_scenario(f) and its resolved YAML compared equal but perturbed differently
+    resolved = scenario_from_dict(yaml.safe_load(_BASE.to_yaml()))
+    for s in (_BASE, resolved):
+        assert perturb(s, {"initial.altitude_m": 300.0}).references() == (300.0, 33.0)

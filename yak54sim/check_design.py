@@ -1,48 +1,134 @@
-"""``yak54sim check-design``: print the thesis's design conditions for a law and a parameter set.
+"""``yak54sim check-design``: the thesis's design conditions for a law and a parameter set, and
+the turns of a scenario against the guidance law's bank limit.
 
 Usage::
 
-    yak54sim check-design LAW [--set name=value ...]
+    yak54sim check-design LAW [--set KEY=VALUE ...]
+    yak54sim check-design --scenario FILE [--set scenario.key=VALUE ...]
     yak54sim check-design --list
 
-Exit status: 0 when every gating condition holds, 1 when one fails, 2 on bad input (unknown
-law, unknown parameter, unparsable value). Angles are in radians, as in the laws' Params.
+``LAW`` is a guidance law (``guidance/design.py``) or a roll autopilot (``autopilot/design.py``,
+``sta``). ``--set`` takes the law's Params fields (or their ``_deg``/``_dps`` names, in degrees)
+and the checker's options; values are read as YAML by the same function as ``run-scenario
+--set`` and checked by the same pipeline (``core/params.py``), so a key is accepted or rejected
+exactly as in a scenario. The report prints every parameter with its allowed range.
+
+With ``--scenario`` the scenario's guidance law and roll autopilot are checked with the
+scenario's parameters (``--set`` then overrides scenario keys, as for ``run-scenario``), and
+every turn (fillet, orbit, racetrack end) is listed with the bank it needs at the scenario's
+largest steady ground speed, bank = atan(V^2 / (g R)), against the law's phi_max.
+
+Exit status: 0 when every gating condition holds (and every turn fits), 1 when one fails, 2 on
+bad input (unknown law, unknown parameter, value out of range, unreadable scenario).
 """
 
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
-from guidance.design import DesignInputError, check, laws
+from autopilot import design as autopilot_design
+from core.design import DesignInputError, DesignReport
+from guidance import design as guidance_design
 from yak54sim.cli import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, FAILED, OK
 
 
-def _parse_sets(items: Sequence[str]) -> dict[str, str]:
-    out: dict[str, str] = {}
+def laws() -> list[str]:
+    """Every name check-design knows: the guidance laws, then the roll autopilots."""
+    return guidance_design.laws() + autopilot_design.laws()
+
+
+def check(name: str, overrides: Mapping[str, Any] | None = None) -> DesignReport:
+    """The design report of a guidance law or roll autopilot (DesignInputError on bad input)."""
+    if name in guidance_design.laws():
+        return guidance_design.check(name, overrides)
+    if name in autopilot_design.laws():
+        return autopilot_design.check(name, overrides)
+    raise DesignInputError(f"unknown law {name!r}; known: {', '.join(laws())}")
+
+
+def checkable(name: str) -> bool:
+    """True when the thesis gives design conditions for ``name``."""
+    return name in guidance_design.checkable() + autopilot_design.checkable()
+
+
+def parse_sets(items: Sequence[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` items with the values read as YAML (the function ``run-scenario --set``
+    uses); a later item for the same key wins, as in a scenario."""
+    from sim.scenario import parse_set
+
+    out: dict[str, Any] = {}
     for item in items:
-        name, sep, value = item.partition("=")
-        name = name.strip()
-        if not sep or not name or not value.strip():
-            raise DesignInputError(f"--set expects name=value, got {item!r}")
-        out[name] = value.strip()
+        try:
+            key, value = parse_set(item)
+        except ValueError as exc:
+            raise DesignInputError(str(exc)) from None
+        out[key] = value
     return out
+
+
+def _check_scenario(path: str, sets: Sequence[str], prog: str) -> int:
+    from sim.scenario import ScenarioError, load_scenario
+
+    try:
+        scenario = load_scenario(path, sets)
+    except ScenarioError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return BAD_INPUT
+    passed = True
+    parts = (
+        ("guidance law", scenario.guidance.law, scenario.guidance.params),
+        ("roll autopilot", scenario.autopilot.roll.law, scenario.autopilot.roll.params),
+    )
+    for kind, name, params in parts:
+        if not checkable(name):
+            print(f"{kind} {name!r}: no design conditions in the thesis (not checked)\n")
+            continue
+        try:
+            report = check(name, params)
+        except DesignInputError as exc:
+            print(f"{prog}: error: {path}: {exc}", file=sys.stderr)
+            return BAD_INPUT
+        print(report.format() + "\n")
+        passed = passed and report.passed
+    turns = scenario.turns()
+    print(
+        "turns (bank = atan(V^2 / (g R)) at the largest steady ground speed: airspeed plus "
+        "steady wind):"
+    )
+    if not turns:
+        print("  none (straight legs only)")
+    for turn in turns:
+        print(f"  {turn.describe()}  -> {'pass' if turn.fits else 'FAIL'}")
+        passed = passed and turn.fits
+    for note in scenario.path_manager().notes:
+        print(f"note: mission: {note}")
+    return OK if passed else FAILED
 
 
 def main(argv: Sequence[str] | None = None, prog: str = "yak54sim check-design") -> int:
     """``yak54sim check-design``; returns the exit status."""
     parser = subcommand_parser(
-        prog, "Evaluate the thesis's sliding-mode design conditions for a law."
+        prog,
+        "Evaluate the thesis's sliding-mode design conditions for a law (and, with --scenario, "
+        "the bank every turn of a scenario needs).",
     )
-    parser.add_argument("law", nargs="?", help="law name (see --list)")
+    parser.add_argument("law", nargs="?", help="guidance law or roll autopilot (see --list)")
     parser.add_argument(
         "--set",
         dest="sets",
         action="append",
         default=[],
-        metavar="NAME=VALUE",
-        help="override a Params field or checker option (repeatable; angles in rad)",
+        metavar="KEY=VALUE",
+        help="override a Params field (or its _deg/_dps key, in degrees) or a checker option; "
+        "with --scenario, a scenario key (repeatable; values read as YAML)",
+    )
+    parser.add_argument(
+        "--scenario",
+        metavar="FILE",
+        help="check the scenario's guidance law, roll autopilot and turns",
     )
     parser.add_argument("--list", action="store_true", help="list the laws and exit")
     args = parser.parse_args(argv)
@@ -50,10 +136,14 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim check-design")
         for name in laws():
             print(name)
         return OK
+    if args.scenario is not None:
+        if args.law:
+            parser.error("give either LAW or --scenario FILE (the scenario names its laws)")
+        return _check_scenario(args.scenario, args.sets, prog)
     if not args.law:
-        parser.error("a LAW is required (or --list)")
+        parser.error("a LAW is required (or --scenario FILE, or --list)")
     try:
-        report = check(args.law, _parse_sets(args.sets))
+        report = check(args.law, parse_sets(args.sets))
     except DesignInputError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return BAD_INPUT

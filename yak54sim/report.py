@@ -6,6 +6,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
+from core import thesis
 from sim.plant import (
     ALPHA_STALL_RAD,
     CL_MAX,
@@ -68,7 +69,10 @@ def report(plant: Plant | None = None) -> str:
             f"  {t.elevator_rad / DEG:8.3f}  {t.aileron_rad / DEG:7.3f}  {t.rudder_rad / DEG:7.3f}"
             f"  {t.throttle:5.3f}  {t.rpm:5.0f}"
         )
-    for v, ref in ((30.0, 320.76), (37.0, 487.9116)):
+    for v, ref in (
+        (thesis.ROLL_V_MIN_MPS, thesis.K_S_B31),
+        (thesis.ROLL_V_MAX_MPS, thesis.K_S_B32),
+    ):
         b = plant.measure_roll_control_power(v)
         lines.append(
             f"b(t,x) at {v:.0f} m/s: {b:.2f} rad/s^2/rad "

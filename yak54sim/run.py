@@ -116,6 +116,9 @@ def main(argv: list[str] | None = None, prog: str = "run-scenario") -> int:
     except ScenarioError as exc:
         print(f"run-scenario: error: {exc}", file=sys.stderr)
         return 2
+    if not args.quiet:
+        for warning in scenario.warnings:
+            print(f"run-scenario: warning: {scenario.source}: {warning}", file=sys.stderr)
     step_s = 1.0 / scenario.rates.control_hz
     if args.duration is not None and not args.duration >= step_s:
         print(

@@ -4,8 +4,8 @@ parameter overrides, the longitudinal holds' overrides and the references.
 Parameter overrides are mappings of a Params dataclass's fields (or their ``_deg``/``_dps``
 boundary names) checked by the one parameter pipeline, :func:`core.params.apply_overrides`: the
 same function the law and autopilot registries and ``yak54sim check-design`` use, so a key is
-accepted or rejected the same way everywhere. The mappings keep what the user gave (numbers as
-floats); the converters return the overrides in SI.
+accepted or rejected the same way everywhere. The mappings keep what the user gave; the
+converters return the overrides in SI.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from pydantic import model_validator
 from autopilot import longitudinal
 from autopilot import registry as roll_registry
 from core import units
-from core.params import ParamError, apply_overrides, field_name, field_specs
+from core.params import ParamError, apply_overrides, field_name
 from guidance import registry
 from sim.airframe import YAK54_HOLD_GAINS
 from sim.scenario.errors import Problem
@@ -53,20 +53,6 @@ def si_overrides(
     return {name: getattr(params, name) for name in names if name is not None}
 
 
-def _normalised(cls: type | None, given: Mapping[str, Any]) -> dict[str, Any]:
-    """``given`` with integers for float fields stored as floats (the resolved YAML)."""
-    if cls is None:
-        return dict(given)
-    kinds = {s.name: s.kind for s in field_specs(cls)}
-    out = {}
-    for key, value in given.items():
-        name = field_name(cls, key) if isinstance(key, str) else None
-        if kinds.get(name) == "float" and isinstance(value, int) and not isinstance(value, bool):
-            value = float(value)
-        out[key] = value
-    return out
-
-
 def _unknown_name(kind: str, value: str, known: Sequence[str]) -> Problem:
     close = difflib.get_close_matches(value, list(known), n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
@@ -97,15 +83,6 @@ class GuidanceSpec(Section):
         "/ _dps are converted to the _rad / _radps fields",
         default_factory=dict,
     )
-
-    @model_validator(mode="before")
-    @classmethod
-    def _floats(cls, data: Any) -> Any:
-        if isinstance(data, Mapping) and isinstance(data.get("params"), Mapping):
-            law = data.get("law", "sigma_p")
-            params_cls = _builtin_params(law) if isinstance(law, str) else None
-            data = {**data, "params": _normalised(params_cls, data["params"])}
-        return data
 
     @model_validator(mode="after")
     def _law(self) -> GuidanceSpec:
@@ -141,19 +118,6 @@ class RollSpec(Section):
         "overrides of the autopilot's Params fields; _deg / _dps keys converted to _rad / _radps",
         default_factory=dict,
     )
-
-    @model_validator(mode="before")
-    @classmethod
-    def _floats(cls, data: Any) -> Any:
-        if isinstance(data, Mapping) and isinstance(data.get("params"), Mapping):
-            law = data.get("law", "sta")
-            params_cls = (
-                roll_registry.roll_params_class(law)
-                if isinstance(law, str) and law in roll_registry.roll_names()
-                else None
-            )
-            data = {**data, "params": _normalised(params_cls, data["params"])}
-        return data
 
     @model_validator(mode="after")
     def _law(self) -> RollSpec:
@@ -192,16 +156,6 @@ class AutopilotSpec(Section):
     airspeed_ref_mps: Float | None = spec_field(
         None, "m/s", "airspeed reference (null: initial.airspeed_mps)", ge=22.0, le=45.0
     )
-
-    @model_validator(mode="before")
-    @classmethod
-    def _floats(cls, data: Any) -> Any:
-        if isinstance(data, Mapping):
-            data = dict(data)
-            for key, (params_cls, _) in HOLDS.items():
-                if isinstance(data.get(key), Mapping):
-                    data[key] = _normalised(params_cls, data[key])
-        return data
 
     @model_validator(mode="after")
     def _holds(self) -> AutopilotSpec:

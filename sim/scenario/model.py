@@ -186,7 +186,16 @@ class Scenario(Section):
     def warnings(self) -> tuple[str, ...]:
         """Load-time warnings (not errors): turns that need more bank than the guidance law's
         phi_max at the scenario's ground speed, and fillets shrunk to fit short legs."""
-        out = [t.warning() for t in self.turns() if not t.fits]
+        groups: dict[tuple[str, float], list[Turn]] = {}
+        for turn in self.turns():
+            if not turn.fits:
+                groups.setdefault((turn.key, turn.radius_m), []).append(turn)
+        out = []
+        for turns in groups.values():
+            where = turns[0].where
+            if len(turns) > 1:
+                where = "corners " + ", ".join(t.where.removeprefix("corner ") for t in turns)
+            out.append(dataclasses.replace(turns[0], where=where).warning())
         out += [f"mission: {note}" for note in self.path_manager().notes]
         return tuple(out)
 

@@ -61,34 +61,35 @@ class Turn:
         """True when the needed bank is within phi_max (or the law has no bound)."""
         return self.phi_max_rad is None or self.bank_rad <= self.phi_max_rad
 
-    def describe(self) -> str:
-        """One line: the turn, the bank it needs and the bound."""
+    def _head(self) -> str:
         shrunk = (
             f" (shrunk to {self.radius_m:.1f} m to fit the legs)"
             if abs(self.radius_m - self.key_value_m) > 1e-9
             else ""
         )
-        bound = (
-            ""
-            if self.phi_max_rad is None
-            else f"; phi_max = {self.phi_max_rad * DEG_PER_RAD:.1f} deg"
-        )
         return (
             f"{self.key} = {self.key_value_m:g}, {self.where}{shrunk}: needs "
             f"{self.bank_rad * DEG_PER_RAD:.1f} deg of bank at {self.ground_speed_mps:.1f} m/s "
             f"ground speed (airspeed {self.airspeed_mps:g} + steady wind {self.wind_mps:.1f} "
-            f"m/s){bound}"
+            f"m/s, bank = atan(V^2/(g R)))"
         )
+
+    def describe(self) -> str:
+        """One line: the turn, the bank it needs and the bound."""
+        if self.phi_max_rad is None:
+            return self._head()
+        return f"{self._head()}; phi_max = {self.phi_max_rad * DEG_PER_RAD:.1f} deg"
 
     def warning(self) -> str:
         """The load-time warning for a turn that does not fit."""
-        fix = ""
-        if self.phi_max_rad is not None:
-            fix = (
-                f"; expect an overshoot (a radius of at least "
-                f"{min_radius_m(self.ground_speed_mps, self.phi_max_rad):.0f} m fits)"
-            )
-        return f"{self.describe()}: more than the guidance law's bound, bank = atan(V^2/(g R)){fix}"
+        if self.phi_max_rad is None:
+            return self._head()
+        fit = min_radius_m(self.ground_speed_mps, self.phi_max_rad)
+        return (
+            f"{self._head()}, more than the guidance law's phi_max = "
+            f"{self.phi_max_rad * DEG_PER_RAD:.1f} deg: expect an overshoot (a radius of at "
+            f"least {fit:.0f} m fits)"
+        )
 
 
 def mission_turns(
