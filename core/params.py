@@ -573,9 +573,7 @@ def apply_overrides_many(
         i, (name, in_degrees) = hit
         names = by_name[i]
         if name in typed[i]:
-            raise ParamError(
-                what, key, f"{name} is given twice (as {typed[i][name]} and as {key})", value
-            )
+            raise ParamError(what, key, f"{name} is given twice (as {typed[i][name]} and as {key})")
         changes[i][name] = _si_value(names[name], key, value, in_degrees, what)
         typed[i][name] = key
         given[i][name] = value

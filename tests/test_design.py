@@ -225,8 +225,10 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_guidance_design_does_not_import_autopilot_and_core_design_is_stdlib() -> None:
-    assert "autopilot" not in _imports(ROOT / "guidance" / "design.py")
-    assert "autopilot" not in _imports(ROOT / "guidance" / "registry.py")
+    for path in sorted((ROOT / "guidance").glob("*.py")):
+        assert "autopilot" not in _imports(path), path.name
+    for path in sorted((ROOT / "autopilot").glob("*.py")):
+        assert "guidance" not in _imports(path), path.name
     for name in ("design.py", "thesis.py", "params.py"):
         found = _imports(ROOT / "core" / name) - {"__future__", "core"}
         assert found <= set(sys.stdlib_module_names), (name, found)

@@ -517,7 +517,7 @@ def test_duplicate_key_in_a_flow_mapping_and_in_set(tmp_path):
     p = write(
         tmp_path, "name: x\nduration_s: 10\nmission: {orbit: {radius_m: 400, radius_m: 300}}\n"
     )
-    assert "line 3: duplicate key 'radius_m'" in error_of(p)
+    assert "line 3, column 34: duplicate key 'radius_m' (first given at column 19)" in error_of(p)
     ok = write(tmp_path, yaml.safe_dump(MINIMAL), "ok.yaml")
     msg = error_of(ok, ["wind={speed_mps: 3, speed_mps: 4}"])
     assert "--set 'wind={speed_mps: 3, speed_mps: 4}': value is not valid YAML" in msg

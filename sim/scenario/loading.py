@@ -34,10 +34,16 @@ class DuplicateKeyError(yaml.constructor.ConstructorError):
         self.key = key
         self.first_line = first.line + 1
         self.line = again.line + 1
+        if self.line == self.first_line:  # a flow mapping on one line: name the columns
+            self.where = f"line {self.line}, column {again.column + 1}"
+            self.first_where = f"column {first.column + 1}"
+        else:
+            self.where = f"line {self.line}"
+            self.first_where = f"line {self.first_line}"
         super().__init__(
             None,
             None,
-            f"duplicate key {key!r} at line {self.line} (first given at line {self.first_line})",
+            f"duplicate key {key!r} at {self.where} (first given at {self.first_where})",
             again,
         )
 
@@ -85,8 +91,8 @@ def yaml_load(text: str) -> Any:
 def _yaml_problem(exc: yaml.YAMLError) -> str:
     if isinstance(exc, DuplicateKeyError):
         return (
-            f"line {exc.line}: duplicate key {exc.key!r} (first given at line "
-            f"{exc.first_line}); a key may appear only once in a mapping"
+            f"{exc.where}: duplicate key {exc.key!r} (first given at {exc.first_where}); a key "
+            "may appear only once in a mapping"
         )
     mark = getattr(exc, "problem_mark", None)
     where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
