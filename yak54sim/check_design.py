@@ -31,7 +31,7 @@ from typing import Any
 from autopilot import design as autopilot_design
 from core.design import DesignInputError, DesignReport
 from guidance import design as guidance_design
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, FAILED, OK
 
 
