@@ -95,6 +95,9 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--runs", type=int, default=None, help="draws (default: the file's runs)")
     ap.add_argument("--wind-loiter", action="store_true", help="also time wind_loiter.yaml")
+    ap.add_argument(
+        "--keep", type=Path, default=None, help="write the wind_loiter sweep here (default: tmp)"
+    )
     args = ap.parse_args()
 
     from yak54sim.sweep.plan import build_plan
@@ -130,6 +133,7 @@ def main() -> None:
     print(f"  raw s: bare {fmt(bare)}, 1 worker {fmt(one)}, 2 workers {fmt(two)}")
     if args.wind_loiter:
         with tempfile.TemporaryDirectory() as tmp:
+            out = args.keep if args.keep is not None else Path(tmp) / "wind_loiter"
             t0 = time.perf_counter()
             subprocess.run(
                 [
@@ -139,13 +143,16 @@ def main() -> None:
                     "sweep",
                     str(ROOT / "scenarios" / "sweeps" / "wind_loiter.yaml"),
                     "--out",
-                    str(Path(tmp) / "wind_loiter"),
+                    str(out),
                     "--quiet",
                 ],
                 check=True,
             )
             wall = time.perf_counter() - t0
-        print(f"  wind_loiter.yaml end to end: {wall:.0f} s (goal < 600 s)")
+        print(
+            f"  wind_loiter.yaml end to end: {wall:.0f} s (goal < 600 s), load average now "
+            f"{os.getloadavg()[0]:.2f}"
+        )
 
 
 if __name__ == "__main__":
