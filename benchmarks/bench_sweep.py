@@ -2,7 +2,7 @@
 the scaling ratio, against the floor of the same runs' bare JSBSim stepping.
 
     python benchmarks/bench_sweep.py                       # scenarios/sweeps/ci_wind.yaml
-    python benchmarks/bench_sweep.py FILE --repeats 3 --runs 24
+    python benchmarks/bench_sweep.py --repeats 3 --runs 32       # 64 rows: start-up amortised
     python benchmarks/bench_sweep.py --wind-loiter         # also the whole wind_loiter sweep
 
 Measured side by side in one process, with interleaved repeats and medians:

@@ -329,6 +329,8 @@ class Headline:
     def text(self) -> str:
         c = self.comparison
         d = c.mean_diff
+        if c.n and d.value == 0.0 and d.low == 0.0 and d.high == 0.0:
+            return f"`{self.metric}`: the same for every variant on all {c.n} draws"
         verdict = (
             f"**{self.best}** wins"
             if self.resolved
