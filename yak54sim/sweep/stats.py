@@ -330,7 +330,10 @@ class Headline:
         c = self.comparison
         d = c.mean_diff
         if c.n and d.value == 0.0 and d.low == 0.0 and d.high == 0.0:
-            return f"`{self.metric}`: the same for every variant on all {c.n} draws"
+            return (
+                f"`{self.metric}`: {self.best} and {self.runner_up} (the lowest means) are equal "
+                f"on all {c.n} draws"
+            )
         verdict = (
             f"**{self.best}** wins"
             if self.resolved
