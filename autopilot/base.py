@@ -11,15 +11,13 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any, ClassVar, Protocol, runtime_checkable
+from typing import Any, ClassVar, NamedTuple, Protocol, runtime_checkable
 
 NAN = float("nan")
 
 
-@dataclass(frozen=True)
-class RollInput:
-    """Inputs of one roll-autopilot step (SI, radians)."""
+class RollInput(NamedTuple):
+    """Inputs of one roll-autopilot step (SI, radians); a typed, immutable ``NamedTuple``."""
 
     phi_ref_rad: float
     phi_rad: float
@@ -28,13 +26,18 @@ class RollInput:
     airspeed_mps: float = 33.0
 
 
-@dataclass(frozen=True)
-class RollOutput:
+class RollOutput(NamedTuple):
     """delta_a command (rad, bounded by the autopilot's limit) and its sliding variable."""
 
     delta_a_rad: float
     s: float = NAN
     saturated: bool = False
+
+
+new_record = tuple.__new__
+"""``new_record(RollOutput, (delta_a, s, saturated))`` builds a NamedTuple record from all its
+fields without the NamedTuple's Python-level ``__new__`` (the same record, in a third of the
+time; the autopilots' hot path uses it)."""
 
 
 @runtime_checkable
@@ -48,15 +51,14 @@ class RollAutopilot(Protocol):
 
 
 def check_finite(inp: Any, who: str) -> None:
-    """Raise ValueError naming the field if any numeric input is NaN or infinite.
+    """Raise ValueError naming the field if any numeric input (a NamedTuple record) is NaN or
+    infinite.
 
-    Fast path: the sum of the float fields is finite exactly when none is NaN or infinite,
-    unless finite values overflow; only then are the fields checked one by one.
+    The autopilots' ``command`` runs the fast form inline (a finite sum of the fields means no
+    NaN or infinity, unless finite values overflow) and calls this only when that fails.
     """
-    values = vars(inp)
-    if math.isfinite(sum(v for v in values.values() if isinstance(v, float))):
-        return
-    for key, value in values.items():
+    items = zip(inp._fields, inp, strict=True) if hasattr(inp, "_fields") else vars(inp).items()
+    for key, value in items:
         if isinstance(value, float) and not math.isfinite(value):
             raise ValueError(f"{who}: input {key}={value!r} is not finite")
 

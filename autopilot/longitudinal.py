@@ -23,12 +23,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 from autopilot.base import check_finite
 from core.constants import G_MPS2, RAD_PER_DEG
 
 DEG = RAD_PER_DEG
+_isfinite = math.isfinite
+_new = tuple.__new__  # a NamedTuple record from all its fields (see autopilot.base.new_record)
 
 
 def _check(inp: Any, who: str) -> None:
@@ -52,9 +54,9 @@ def turn_lift_factor(phi_rad: float, phi_max_rad: float) -> float:
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class AltitudeInput:
-    """One step of the altitude hold (SI): references, measurements, dt."""
+class AltitudeInput(NamedTuple):
+    """One step of the altitude hold (SI): references, measurements, dt (a typed, immutable
+    ``NamedTuple``, like every input and output record of the holds)."""
 
     h_ref_m: float
     h_m: float
@@ -65,8 +67,7 @@ class AltitudeInput:
     dt_s: float
 
 
-@dataclass(frozen=True)
-class AltitudeOutput:
+class AltitudeOutput(NamedTuple):
     """Absolute elevator command (rad, +nose-down) and the pitch reference it tracks (rad)."""
 
     elevator_rad: float
@@ -127,41 +128,43 @@ class AltitudeHold:
         self.i_theta_rad = 0.0
 
     def command(self, inp: AltitudeInput) -> AltitudeOutput:
-        _check(inp, self.name)
+        h_ref, h, h_dot, theta, q, phi, dt = inp
+        if not (_isfinite(h_ref + h + h_dot + theta + q + phi + dt) and dt > 0.0):
+            _check(inp, self.name)  # raises, naming the field
         p = self.params
-        turn = turn_lift_factor(inp.phi_rad, p.phi_turn_max_rad)
-        e_h = inp.h_ref_m - inp.h_m
+        # turn_lift_factor(phi, phi_turn_max), inline
+        turn = 1.0 / math.cos(min(abs(phi), p.phi_turn_max_rad)) - 1.0
+        e_h = h_ref - h
         theta_raw = (
             p.theta_trim_rad
             + p.kp_h_radpm * e_h
             + self.i_h_rad
-            - p.kd_h_radspm * inp.h_dot_mps
+            - p.kd_h_radspm * h_dot
             + p.k_turn_theta_rad * turn
         )
-        theta_ref = _clamp(theta_raw, p.theta_min_rad, p.theta_max_rad)
+        lo, hi = p.theta_min_rad, p.theta_max_rad  # _clamp(theta_raw, lo, hi), inline
+        theta_ref = lo if theta_raw < lo else hi if theta_raw > hi else theta_raw
         th_sat = theta_ref != theta_raw
-        di = p.ki_h_radpms * e_h * inp.dt_s
+        di = p.ki_h_radpms * e_h * dt
         if abs(e_h) < p.i_h_band_m and not (th_sat and di * (theta_raw - theta_ref) > 0.0):
-            self.i_h_rad = _clamp(self.i_h_rad + di, -p.i_h_max_rad, p.i_h_max_rad)
+            i, hi = self.i_h_rad + di, p.i_h_max_rad
+            self.i_h_rad = -hi if i < -hi else hi if i > hi else i
 
-        e_th = theta_ref - inp.theta_rad
+        e_th = theta_ref - theta
         de_raw = (
             p.elevator_trim_rad
             - (p.kp_theta * e_th + self.i_theta_rad)
-            + p.kq_s * inp.q_radps
+            + p.kq_s * q
             - p.k_turn_elevator_rad * turn
         )
-        elevator = _clamp(de_raw, p.elevator_min_rad, p.elevator_max_rad)
+        lo, hi = p.elevator_min_rad, p.elevator_max_rad
+        elevator = lo if de_raw < lo else hi if de_raw > hi else de_raw
         de_sat = elevator != de_raw
-        di = p.ki_theta_ps * e_th * inp.dt_s  # moves the elevator by -di
+        di = p.ki_theta_ps * e_th * dt  # moves the elevator by -di
         if not (de_sat and -di * (de_raw - elevator) > 0.0):
-            self.i_theta_rad = _clamp(self.i_theta_rad + di, -p.i_theta_max_rad, p.i_theta_max_rad)
-        return AltitudeOutput(
-            elevator_rad=elevator,
-            theta_ref_rad=theta_ref,
-            saturated=de_sat,
-            theta_ref_saturated=th_sat,
-        )
+            i, hi = self.i_theta_rad + di, p.i_theta_max_rad
+            self.i_theta_rad = -hi if i < -hi else hi if i > hi else i
+        return _new(AltitudeOutput, (elevator, theta_ref, de_sat, th_sat))
 
 
 # --------------------------------------------------------------------------------------------
@@ -169,15 +172,13 @@ class AltitudeHold:
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class AirspeedInput:
+class AirspeedInput(NamedTuple):
     v_ref_mps: float
     v_mps: float
     dt_s: float
 
 
-@dataclass(frozen=True)
-class AirspeedOutput:
+class AirspeedOutput(NamedTuple):
     throttle: float  # 0..1
     saturated: bool = False
 
@@ -215,19 +216,21 @@ class AirspeedHold:
         self.i_v = 0.0
 
     def command(self, inp: AirspeedInput) -> AirspeedOutput:
-        _check(inp, self.name)
+        v_ref, v, dt = inp
+        if not (_isfinite(v_ref + v + dt) and dt > 0.0):
+            _check(inp, self.name)  # raises, naming the field
         p = self.params
-        e_v = inp.v_ref_mps - inp.v_mps
+        e_v = v_ref - v
         u_raw = p.throttle_trim + p.kp_per_mps * e_v + self.i_v
         u = _clamp(u_raw, p.throttle_min, p.throttle_max)
-        di = p.ki_per_m * e_v * inp.dt_s
+        di = p.ki_per_m * e_v * dt
         if not p.anti_windup:
             self.i_v += di
         elif not (u != u_raw and di * (u_raw - u) > 0.0):
             self.i_v = _clamp(
                 self.i_v + di, p.throttle_min - p.throttle_trim, p.throttle_max - p.throttle_trim
             )
-        return AirspeedOutput(throttle=u, saturated=u != u_raw)
+        return _new(AirspeedOutput, (u, u != u_raw))
 
 
 # --------------------------------------------------------------------------------------------
@@ -235,16 +238,14 @@ class AirspeedHold:
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class YawInput:
+class YawInput(NamedTuple):
     r_radps: float
     phi_rad: float
     airspeed_mps: float
     dt_s: float
 
 
-@dataclass(frozen=True)
-class YawOutput:
+class YawOutput(NamedTuple):
     rudder_rad: float  # absolute, + = nose-left moment
     r_ref_radps: float
     saturated: bool = False
@@ -285,16 +286,18 @@ class YawDamper:
         self._started = False
 
     def command(self, inp: YawInput) -> YawOutput:
-        _check(inp, self.name)
+        r, phi, airspeed, dt = inp
+        if not (_isfinite(r + phi + airspeed + dt) and dt > 0.0):
+            _check(inp, self.name)  # raises, naming the field
         p = self.params
         if not self._started:  # start the washout from the first sample, not from a jump
-            self._r_prev, self._w_prev, self._started = inp.r_radps, 0.0, True
+            self._r_prev, self._w_prev, self._started = r, 0.0, True
         tau2 = 2.0 * p.washout_tau_s
-        a = (tau2 - inp.dt_s) / (tau2 + inp.dt_s)
-        b = tau2 / (tau2 + inp.dt_s)
-        w = a * self._w_prev + b * (inp.r_radps - self._r_prev)
-        self._r_prev, self._w_prev = inp.r_radps, w
-        r_ref = p.g_mps2 * math.sin(inp.phi_rad) / max(inp.airspeed_mps, p.v_min_mps)
-        raw = p.rudder_trim_rad + p.k_r_s * w + p.k_tc_s * (inp.r_radps - r_ref)
+        a = (tau2 - dt) / (tau2 + dt)
+        b = tau2 / (tau2 + dt)
+        w = a * self._w_prev + b * (r - self._r_prev)
+        self._r_prev, self._w_prev = r, w
+        r_ref = p.g_mps2 * math.sin(phi) / max(airspeed, p.v_min_mps)
+        raw = p.rudder_trim_rad + p.k_r_s * w + p.k_tc_s * (r - r_ref)
         rudder = _clamp(raw, -p.rudder_max_rad, p.rudder_max_rad)
-        return YawOutput(rudder_rad=rudder, r_ref_radps=r_ref, saturated=rudder != raw)
+        return _new(YawOutput, (rudder, r_ref, rudder != raw))

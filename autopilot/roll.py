@@ -29,10 +29,11 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from autopilot.base import RollInput, RollOutput, check_finite
+from autopilot.base import NAN, RollInput, RollOutput, check_finite, new_record
 from core.constants import RAD_PER_DEG
 
 DEG = RAD_PER_DEG
+_isfinite = math.isfinite
 
 # Roll control power per dynamic-pressure-free unit: a_1delta = KB * V^2 (1/(m rad)).
 # From (B.31)-(B.32): k_s = 320.76 at V_min = 30 m/s and K_S = 487.9116 at V_max = 37 m/s give
@@ -127,10 +128,13 @@ class LeadLagAutopilot:
             self._dt = dt
 
     def command(self, inp: RollInput) -> RollOutput:
-        _check(inp, self.name)
+        phi_ref, phi, _, dt, _ = inp
+        if not (_isfinite(sum(inp)) and dt > 0.0):
+            _check(inp, self.name)  # raises, naming the field
         p = self.params
-        self._coefficients(inp.dt_s)
-        e = inp.phi_ref_rad - inp.phi_rad  # phi_E (rad)
+        if self._dt != dt:
+            self._coefficients(dt)
+        e = phi_ref - phi  # phi_E (rad)
         b0, b1, a1 = self._lead
         v = b0 * e + b1 * self._e_prev - a1 * self._v_prev  # lead section of (4.4)
         c0, c1, d1 = self._lag
@@ -142,7 +146,7 @@ class LeadLagAutopilot:
         if saturated and (z - self._z_prev) * p.gain * raw > 0.0:
             z = self._z_prev
         self._e_prev, self._v_prev, self._z_prev = e, v, z
-        return RollOutput(delta_a_rad=out, saturated=saturated)  # no sliding variable: s = NaN
+        return new_record(RollOutput, (out, NAN, saturated))  # no sliding variable: s = NaN
 
 
 # --------------------------------------------------------------------------------------------
@@ -186,15 +190,17 @@ class SMC1Autopilot:
         """Stateless: nothing to clear."""
 
     def command(self, inp: RollInput) -> RollOutput:
-        _check(inp, self.name)
+        phi_ref, phi, p_radps, dt, airspeed = inp
+        if not (_isfinite(sum(inp)) and dt > 0.0):
+            _check(inp, self.name)  # raises, naming the field
         p = self.params
-        v = max(inp.airspeed_mps, p.v_min_mps)
-        s = p.c_s * (inp.phi_rad - inp.phi_ref_rad) + inp.p_radps  # (B.8)
+        v = max(airspeed, p.v_min_mps)
+        s = p.c_s * (phi - phi_ref) + p_radps  # (B.8)
         a1 = p.kb_per_m_rad * v * v  # (B.14)
-        eta_p = a1 * p.clp_over_clda * p.span_m / (2.0 * v) * inp.p_radps  # (B.15), p-term
-        raw = (-p.c_s * inp.p_radps - eta_p) / a1 - p.k_rad * _smooth_sign(s, p.eps_radps)
+        eta_p = a1 * p.clp_over_clda * p.span_m / (2.0 * v) * p_radps  # (B.15), p-term
+        raw = (-p.c_s * p_radps - eta_p) / a1 - p.k_rad * _smooth_sign(s, p.eps_radps)
         out, saturated = _clamp(raw, p.delta_a_max_rad)  # (B.18) then the +-5 deg limit
-        return RollOutput(delta_a_rad=out, s=s, saturated=saturated)
+        return new_record(RollOutput, (out, s, saturated))
 
 
 # --------------------------------------------------------------------------------------------
@@ -237,12 +243,22 @@ class STAAutopilot:
         self.u1_rad = 0.0
 
     def command(self, inp: RollInput) -> RollOutput:
-        _check(inp, self.name)
+        phi_ref, phi, p_radps, dt, _ = inp
+        if not (_isfinite(sum(inp)) and dt > 0.0):
+            _check(inp, self.name)  # raises, naming the field
         p = self.params
-        s = p.c_s * (inp.phi_rad - inp.phi_ref_rad) + inp.p_radps  # (B.27)
-        sg = _smooth_sign(s, p.eps)
+        s = p.c_s * (phi - phi_ref) + p_radps  # (B.27)
+        eps = p.eps
+        if eps > 0.0:  # _smooth_sign(s, eps), inline
+            sg = s / (abs(s) + eps)
+        else:
+            sg = math.copysign(1.0, s) if s != 0.0 else 0.0
         u = -p.lam * abs(s) ** p.gamma * sg + self.u1_rad  # (5.30)
         u1_dot = -u if abs(u) > p.u_s_rad else -p.k * sg  # (2.37)
-        self.u1_rad += u1_dot * inp.dt_s
-        out, saturated = _clamp(u, p.delta_a_max_rad)
-        return RollOutput(delta_a_rad=out, s=s, saturated=saturated)
+        self.u1_rad += u1_dot * dt
+        limit = p.delta_a_max_rad  # _clamp(u, limit), inline
+        if u > limit:
+            return new_record(RollOutput, (limit, s, True))
+        if u < -limit:
+            return new_record(RollOutput, (-limit, s, True))
+        return new_record(RollOutput, (u, s, False))

@@ -1,77 +1,133 @@
-"""Cost of the full closed loop against bare JSBSim stepping of the same model (not a test).
+"""Cost of the 50 Hz chain against bare JSBSim stepping of the same model (not a test).
 
-In one process: (a) the full chain of ``sim.loop.run`` (sensors, wind, path manager, guidance,
-roll autopilot, holds, logging) on a scenario, and (b) bare ``Plant.run_steps`` of the same
-model, physics rate and duration with fixed controls. Prints both real-time factors and the
-ratio of wall times. Goal: full chain <= 1.25 x bare JSBSim.
+Measured side by side in one process, interleaved (bare, loop, run, bare, loop, run, ...) so
+drift in machine load hits all three alike, medians of ``--repeat`` rounds:
 
-    python benchmarks/bench_loop.py [scenarios/loiter.yaml] [--duration 60] [--repeat 3]
+* **bare**: ``FGFDMExec.run()`` of the trimmed yak54 in a Python loop, trim controls held, the
+  same number of physics steps as the run;
+* **loop**: :func:`sim.loop.fly` alone (plant trimmed, chain built, wind configured outside the
+  timing): sensors, wind, path, guidance, autopilots, holds, the log rows;
+* **run**: the whole :func:`sim.loop.run` (model load, trim, chain, loop, log frame, metrics; no
+  files), cold (a fresh :class:`sim.context.RunContext` each time) and warm (one context kept
+  across the rounds, as a sweep worker does).
+
+Each is printed as microseconds per 50 Hz step and as a ratio to bare (per round, then the
+median of the ratios). Goals (issue 9): loop <= 2.0x bare; whole run of a 60 s loiter <= 2.3x.
+Scenarios: the loiter (sigma_p + STA, light Dryden) and waypoints_sharp with PIGC, moderate
+Dryden turbulence and two 1-cos gusts.
+
+    python benchmarks/bench_loop.py [--duration 60] [--repeat 7] [--scenario NAME ...]
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import statistics
 import time
 from pathlib import Path
 
-from sim.loop import run
+from sim.chain import Chain
+from sim.context import RunContext
+from sim.loop import check_run_inputs, fly, run
 from sim.plant import InitialConditions, Plant
-from sim.scenario import load_scenario
+from sim.scenario import load_scenario, perturb
+
+ROOT = Path(__file__).resolve().parents[1]
+
+PIGC_GUSTS = {
+    "wind.turbulence.severity": "moderate",
+    "wind.gusts": [
+        {"start_s": 10.0, "duration_s": 4.0, "amplitude_mps": 6.0, "from_deg": 90.0},
+        {"start_s": 30.0, "duration_s": 3.0, "amplitude_mps": 3.0, "vertical": True},
+    ],
+}
 
 
-def bare(scenario, duration_s: float) -> float:
+def scenarios(names: list[str]):
+    out = []
+    for name in names:
+        if name == "loiter":
+            out.append(
+                (
+                    "loiter (sigma_p + STA, light Dryden)",
+                    load_scenario(ROOT / "scenarios/loiter.yaml"),
+                )
+            )
+        elif name == "pigc":
+            sc = load_scenario(ROOT / "scenarios/waypoints_sharp.yaml")
+            out.append(("pigc + STA, moderate Dryden, 2 gusts", perturb(sc, PIGC_GUSTS)))
+        else:
+            raise SystemExit(f"unknown scenario {name!r} (loiter, pigc)")
+    return out
+
+
+def time_bare(scenario, n_physics: int) -> float:
     plant = Plant(physics_hz=scenario.rates.physics_hz)
     trim = plant.reset(InitialConditions(**scenario.plant_ic()))
     plant.set_controls(trim.aileron_rad, trim.elevator_rad, trim.rudder_rad, trim.throttle)
-    n = int(round(duration_s * scenario.rates.physics_hz))
+    fdm_run = plant.fdm.run
+    gc.collect()
     t0 = time.perf_counter()
-    plant.run_steps(n)
+    for _ in range(n_physics):
+        fdm_run()
     return time.perf_counter() - t0
 
 
-def full(scenario, duration_s: float) -> float:
+def time_loop(scenario, n_steps: int, seed: int) -> float:
+    plant = Plant(physics_hz=scenario.rates.physics_hz)
+    trim = plant.reset(InitialConditions(**scenario.plant_ic()))
+    chain = Chain(scenario, trim, seed)
+    chain.wind.configure(plant)
+    gc.collect()
     t0 = time.perf_counter()
-    result = run(scenario, duration_s=duration_s)
+    flight = fly(chain, plant, n_steps)
+    wall = time.perf_counter() - t0
+    if flight.status != "completed":
+        raise SystemExit(f"benchmark run did not complete: {flight.reason}")
+    return wall
+
+
+def time_run(scenario, duration_s: float, context: RunContext | None) -> float:
+    gc.collect()
+    t0 = time.perf_counter()
+    result = run(scenario, duration_s=duration_s, context=context)
     wall = time.perf_counter() - t0
     if result.status != "completed":
         raise SystemExit(f"benchmark run did not complete: {result.reason}")
     return wall
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("scenario", nargs="?", default="scenarios/loiter.yaml", type=Path)
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
-    ap.add_argument("--repeat", type=int, default=3)
-    args = ap.parse_args()
-    scenario = load_scenario(args.scenario)
-    # Setup (load, trim) is excluded from the bare figure but included in the full one; time
-    # it separately so the ratio compares stepping with stepping.
-    t0 = time.perf_counter()
-    p = Plant(physics_hz=scenario.rates.physics_hz)
-    p.reset(InitialConditions(**scenario.plant_ic()))
-    setup = time.perf_counter() - t0
-    bare_w, full_w = [], []
-    for _ in range(args.repeat):  # interleaved, so drift in machine load hits both alike
-        bare_w.append(bare(scenario, args.duration))
-        full_w.append(full(scenario, args.duration) - setup)
-    b, f = statistics.median(bare_w), statistics.median(full_w)
-    steps = args.duration * scenario.rates.physics_hz
-    print(
-        f"scenario {args.scenario}, {args.duration:.0f} s simulated at "
-        f"{scenario.rates.physics_hz} Hz physics, {scenario.rates.control_hz} Hz loop, "
-        f"median of {args.repeat}"
-    )
-    print(
-        f"  bare JSBSim : {b:7.3f} s wall  real-time x{args.duration / b:7.1f}  "
-        f"{1e6 * b / steps:6.2f} us/physics step"
-    )
-    print(
-        f"  full chain  : {f:7.3f} s wall  real-time x{args.duration / f:7.1f}  "
-        f"(setup {setup:.3f} s excluded)"
-    )
-    print(f"  ratio full / bare = {f / b:.2f}  (goal <= 1.25)")
+    ap.add_argument("--repeat", type=int, default=7, help="interleaved rounds (median)")
+    ap.add_argument("--scenario", nargs="+", default=["loiter", "pigc"])
+    args = ap.parse_args(argv)
+    for label, sc in scenarios(args.scenario):
+        seed, n_steps = check_run_inputs(sc, None, args.duration)
+        n_ctrl = sc.rates.physics_hz // sc.rates.control_hz
+        n_physics = n_steps * n_ctrl
+        warm = RunContext()
+        time_run(sc, args.duration, warm)  # warm-up: imports, caches
+        times: dict[str, list[float]] = {"bare": [], "loop": [], "run cold": [], "run warm": []}
+        for _ in range(args.repeat):
+            times["bare"].append(time_bare(sc, n_physics))
+            times["loop"].append(time_loop(sc, n_steps, seed))
+            times["run cold"].append(time_run(sc, args.duration, None))
+            times["run warm"].append(time_run(sc, args.duration, warm))
+        print(
+            f"{label}: {args.duration:g} s simulated, {n_steps} loop steps of {n_ctrl} physics "
+            f"steps, {args.repeat} interleaved rounds"
+        )
+        print(f"  {'':9s} {'us/50 Hz step':>14s} {'ratio to bare (median; min-max)':>34s}")
+        for name, walls in times.items():
+            us = 1e6 * statistics.median(walls) / n_steps
+            ratios = [w / b for w, b in zip(walls, times["bare"], strict=True)]
+            print(
+                f"  {name:9s} {us:14.1f} {statistics.median(ratios):20.2f} "
+                f"({min(ratios):.2f}-{max(ratios):.2f})"
+            )
 
 
 if __name__ == "__main__":

@@ -19,15 +19,17 @@ roll reference is always bounded by +-phi_max. Laws never read a clock or a glob
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any, ClassVar, Protocol, runtime_checkable
+from typing import Any, ClassVar, NamedTuple, Protocol, runtime_checkable
 
 NAN = float("nan")
 
 
-@dataclass(frozen=True)
-class GuidanceInput:
-    """What a lateral law sees at one guidance step (all SI, radians)."""
+class GuidanceInput(NamedTuple):
+    """What a lateral law sees at one guidance step (all SI, radians).
+
+    A typed, immutable record (a ``NamedTuple``: built in about a third of the time of a frozen
+    dataclass, and a law may unpack it in one step). Change a field with ``inp._replace(...)``.
+    """
 
     y_m: float
     chi_e_rad: float
@@ -38,32 +40,14 @@ class GuidanceInput:
     dt_s: float = 0.02
 
     def check_finite(self, law: str) -> None:
-        """Raise ``ValueError`` naming the offending field if any input is NaN or infinite.
+        """Raise ``ValueError`` naming the offending field if any input is NaN or infinite,
+        or if ``v_mps`` or ``dt_s`` is not > 0.
 
-        Fast path: the sum is finite exactly when no input is NaN or infinite (unless finite
-        inputs overflow, in which case the fields are checked one by one).
+        Every law's ``command`` runs the fast form of this check inline (a finite sum of the
+        fields means no NaN or infinity, unless finite inputs overflow) and calls this method
+        only when that fails; here the fields are checked one by one.
         """
-        total = (
-            self.y_m
-            + self.chi_e_rad
-            + self.phi_rad
-            + self.v_mps
-            + self.chi_r_dot_radps
-            + self.curvature_1pm
-            + self.dt_s
-        )
-        if math.isfinite(total) and self.v_mps > 0.0 and self.dt_s > 0.0:
-            return
-        for name in (
-            "y_m",
-            "chi_e_rad",
-            "phi_rad",
-            "v_mps",
-            "chi_r_dot_radps",
-            "curvature_1pm",
-            "dt_s",
-        ):
-            value = getattr(self, name)
+        for name, value in zip(self._fields, self, strict=True):
             if not math.isfinite(value):
                 raise ValueError(f"guidance law {law!r}: input {name}={value!r} is not finite")
         if self.v_mps <= 0.0:
@@ -72,9 +56,8 @@ class GuidanceInput:
             raise ValueError(f"guidance law {law!r}: dt_s={self.dt_s!r} must be > 0")
 
 
-@dataclass(frozen=True)
-class GuidanceOutput:
-    """What a lateral law returns.
+class GuidanceOutput(NamedTuple):
+    """What a lateral law returns (a typed, immutable ``NamedTuple``).
 
     ``phi_ref_rad`` is the bounded roll reference handed to the roll autopilot. ``sigma`` is the
     law's (primary) sliding variable and ``sigma_dot`` its derivative where the law uses it
@@ -89,6 +72,12 @@ class GuidanceOutput:
     sigma_dot: float = NAN
     phi_e_rad: float = NAN
     u: float = NAN
+
+
+new_output = tuple.__new__
+"""``new_output(GuidanceOutput, (phi_ref, sigma, sigma_dot, phi_e, u))`` builds the record from
+all five fields without the NamedTuple's Python-level ``__new__`` (what that ``__new__`` itself
+does, in a third of the time; the laws' hot path uses it)."""
 
 
 @runtime_checkable

@@ -35,7 +35,9 @@ from typing import ClassVar
 
 from core.angles import wrap_pi
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, sat
+from guidance.base import NAN, GuidanceInput, GuidanceOutput, new_output, sat
+
+_isfinite = math.isfinite
 
 _SIN_45 = math.sqrt(0.5)
 
@@ -127,7 +129,8 @@ class PDLaw:
 
     def command(self, inp: GuidanceInput) -> GuidanceOutput:
         """One step: phi_ref (rad); ``sigma`` reports u_PD = K_p sat(y) + K_d y_dot (rad)."""
-        inp.check_finite(self.name)
+        if not (_isfinite(sum(inp)) and inp.v_mps > 0 and inp.dt_s > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         p = self.params
         v = inp.v_mps
         k_p, k_d, y_lim = self.gains(v)
@@ -151,7 +154,7 @@ class PDLaw:
             self._integral_m_s = sat(self._integral_m_s, i_max)
         u = p.k_ff * v * inp.chi_r_dot_radps / G_MPS2 - pd - p.k_i_1pm_s * self._integral_m_s
         phi_ref = sat(math.atan(u), p.phi_max_rad)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=pd, u=u)
+        return new_output(GuidanceOutput, (phi_ref, pd, NAN, NAN, u))
 
 
 class L1Law:
@@ -281,10 +284,11 @@ class L1Law:
 
     def command(self, inp: GuidanceInput) -> GuidanceOutput:
         """One step: phi_ref = atan(a/g) bounded (rad); ``u`` reports a (m/s^2)."""
-        inp.check_finite(self.name)
+        if not (_isfinite(sum(inp)) and inp.v_mps > 0 and inp.dt_s > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         if inp.curvature_1pm == 0.0:
             a, nu = self._waypoint(inp)
         else:
             a, nu = self._loiter(inp)
         phi_ref = sat(math.atan(a / G_MPS2), self.params.phi_max_rad)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=nu, u=a)
+        return new_output(GuidanceOutput, (phi_ref, nu, NAN, NAN, a))

@@ -41,9 +41,12 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
+from guidance.base import NAN, GuidanceInput, GuidanceOutput, new_output, wrap_sliding
 
 _SQRT_PI = math.sqrt(math.pi)
+_TWO_PI = 2.0 * math.pi
+_isfinite = math.isfinite
+_remainder = math.remainder
 
 
 def _require(condition: bool, law: str, message: str) -> None:
@@ -97,19 +100,19 @@ class _FOSMCLaw:
 
         The roll angle of the input is not used (model (2.50) assumes phi = phi_ref).
         """
-        inp.check_finite(self.name)
+        y, chi_e, phi, v, chi_r_dot, curvature, dt = inp
+        if not (_isfinite(y + chi_e + phi + v + chi_r_dot + curvature + dt) and v > 0 and dt > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         k, eps, phi_max = self._k_eps_phimax()
-        v = inp.v_mps
-        s = self.sigma(inp.y_m, inp.chi_e_rad)
+        s = _remainder(chi_e + self._m(y), _TWO_PI)  # sigma (wrap_sliding)
         # Equivalent control (3.7) / (3.30) / eq. (A) of docs/equations.md for sigma_z:
         # u_eq = (V/g) chi_R_dot - (V^2/g) m'(y) sin(chi_E).
-        u_eq = (v / G_MPS2) * inp.chi_r_dot_radps - (v * v / G_MPS2) * self._dm_dy(
-            inp.y_m
-        ) * math.sin(inp.chi_e_rad)
-        # Switching term with boundary layer, (3.10) / corrected (3.33).
-        u = u_eq - k * smooth_sign(s, eps)
-        phi_ref = sat(math.atan(u), phi_max)  # phi_ref = arctan(u), bounded to +-phi_max (3.20)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, u=u)
+        u_eq = (v / G_MPS2) * chi_r_dot - (v * v / G_MPS2) * self._dm_dy(y) * math.sin(chi_e)
+        # Switching term with boundary layer s / (|s| + eps), (3.10) / corrected (3.33).
+        u = u_eq - k * (s / (abs(s) + eps))
+        # phi_ref = arctan(u), bounded to +-phi_max (3.20)
+        phi_ref = max(-phi_max, min(phi_max, math.atan(u)))
+        return new_output(GuidanceOutput, (phi_ref, s, NAN, NAN, u))
 
 
 class SigmaZLaw(_FOSMCLaw):

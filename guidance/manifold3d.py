@@ -45,7 +45,17 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, sat, smooth_sign, wrap_sliding
+from guidance.base import (
+    NAN,
+    GuidanceInput,
+    GuidanceOutput,
+    new_output,
+    sat,
+    smooth_sign,
+    wrap_sliding,
+)
+
+_isfinite = math.isfinite
 
 _FEEDFORWARD_MODES = ("manifold", "thesis", "none")
 
@@ -140,7 +150,8 @@ class Manifold3DLaw:
 
     def command(self, inp: GuidanceInput) -> GuidanceOutput:
         """One step: roll error phi_E and bounded phi_ref = phi + phi_E (rad)."""
-        inp.check_finite(self.name)
+        if not (_isfinite(sum(inp)) and inp.v_mps > 0 and inp.dt_s > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         p = self.params
         v = inp.v_mps
         phi = inp.phi_rad
@@ -158,4 +169,4 @@ class Manifold3DLaw:
         if abs(phi) >= p.phi_max_rad and phi_e * phi > 0.0:
             phi_e = 0.0
         phi_ref = sat(phi + phi_e, p.phi_max_rad)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, phi_e_rad=phi_ref - phi, u=raw)
+        return new_output(GuidanceOutput, (phi_ref, s, NAN, phi_ref - phi, raw))

@@ -43,7 +43,8 @@ Pure Python + math: no simulator, file or plotting import.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from core.angles import wrap_pi
 from guidance.base import GuidanceInput
@@ -103,9 +104,10 @@ class MissionChange:
     mission: Mission
 
 
-@dataclass(frozen=True)
-class PathOutput:
-    """Path-manager output at one step (SI, radians; sign conventions of guidance.base)."""
+class PathOutput(NamedTuple):
+    """Path-manager output at one step (SI, radians; sign conventions of guidance.base).
+
+    A typed, immutable record (``NamedTuple``, cheap to build at the guidance rate)."""
 
     y_m: float
     chi_r_rad: float
@@ -123,15 +125,23 @@ class PathOutput:
 
         The ground speed handed on is floored at ``V_FLOOR_MPS``: every law divides by V, and a
         stationary GPS fix (or a headwind equal to the airspeed) must not stop guidance."""
-        return GuidanceInput(
-            y_m=self.y_m,
-            chi_e_rad=self.chi_e_rad,
-            phi_rad=phi_rad,
-            v_mps=max(self.v_mps, V_FLOOR_MPS),
-            chi_r_dot_radps=self.chi_r_dot_radps,
-            curvature_1pm=self.curvature_1pm,
-            dt_s=dt_s,
+        v = self[5]
+        return _new_tuple(
+            GuidanceInput,
+            (
+                self[0],  # y_m
+                self[3],  # chi_e_rad
+                phi_rad,
+                V_FLOOR_MPS if V_FLOOR_MPS > v else v,  # max(v, V_FLOOR_MPS), NaN kept
+                self[2],  # chi_r_dot_radps
+                self[4],  # curvature_1pm
+                dt_s,
+            ),
         )
+
+
+_new_tuple = tuple.__new__
+"""Builds a NamedTuple from all its fields without its Python-level ``__new__`` (same record)."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -144,6 +154,12 @@ class _Line:
     q: tuple[float, float]  # unit direction
     end: tuple[float, float] | None  # switch point (P1 of the next corner); None: never switch
     leg: int
+    chi_r: float = field(init=False, repr=False, compare=False)  # atan2(q_e, q_n), cached
+    right: tuple[float, float] = field(init=False, repr=False, compare=False)  # _right(q)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "chi_r", math.atan2(self.q[1], self.q[0]))
+        object.__setattr__(self, "right", _right(self.q))
 
 
 @dataclass(frozen=True)
@@ -380,9 +396,9 @@ def _line_geometry(
 ) -> tuple[float, float, float, float, bool]:
     """y, chi_R, curvature, distance to switch, switch passed?"""
     dn, de = north - seg.start[0], east - seg.start[1]
-    rn = _right(seg.q)
+    rn = seg.right
     y = dn * rn[0] + de * rn[1]
-    chi_r = math.atan2(seg.q[1], seg.q[0])
+    chi_r = seg.chi_r
     if seg.end is None:
         return y, chi_r, 0.0, math.inf, False
     dist = (seg.end[0] - north) * seg.q[0] + (seg.end[1] - east) * seg.q[1]
@@ -554,15 +570,18 @@ class PathManager:
                 geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
                 y, chi_r, curvature, dist, _ = geo(seg, north_m, east_m)
         chi = math.atan2(ve_mps, vn_mps) if v > 0.0 else chi_r
-        return PathOutput(
-            y_m=y,
-            chi_r_rad=wrap_pi(chi_r),
-            chi_r_dot_radps=curvature * v,  # +-V/R on arcs, 0 on lines (2.50)
-            chi_e_rad=wrap_pi(chi - chi_r),
-            curvature_1pm=curvature,
-            v_mps=v,
-            leg_index=seg.leg,
-            segment="line" if isinstance(seg, _Line) else "arc",
-            dist_to_switch_m=max(dist, 0.0),
-            mission_index=self._mission_index,
+        return _new_tuple(
+            PathOutput,
+            (
+                y,  # y_m
+                wrap_pi(chi_r),  # chi_r_rad
+                curvature * v,  # chi_r_dot_radps: +-V/R on arcs, 0 on lines (2.50)
+                wrap_pi(chi - chi_r),  # chi_e_rad
+                curvature,  # curvature_1pm
+                v,  # v_mps
+                seg.leg,  # leg_index
+                "line" if isinstance(seg, _Line) else "arc",  # segment
+                max(dist, 0.0),  # dist_to_switch_m
+                self._mission_index,  # mission_index
+            ),
         )

@@ -34,8 +34,17 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from core.constants import G_MPS2
-from guidance.base import GuidanceInput, GuidanceOutput, check_params, sat, smooth_sign
+from guidance.base import (
+    GuidanceInput,
+    GuidanceOutput,
+    check_params,
+    new_output,
+    sat,
+    smooth_sign,
+)
 from guidance.rta import rta_sigma, rta_sigma_dot
+
+_isfinite = math.isfinite
 
 
 def pigc_a_b(
@@ -122,7 +131,8 @@ class PIGCLaw:
         Returns phi_ref = phi + phi_E (rad) within +-phi_max, s, s_dot, the applied roll error
         phi_e_rad = phi_ref - phi, and the raw law output u (phi_E before any bounding).
         """
-        inp.check_finite(self.name)
+        if not (_isfinite(sum(inp)) and inp.v_mps > 0 and inp.dt_s > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         p = self.params
         s = rta_sigma(p.alpha, p.beta, inp.y_m, inp.chi_e_rad)  # (5.3)
         s_dot = rta_sigma_dot(  # (5.5)
@@ -148,10 +158,4 @@ class PIGCLaw:
         if abs(inp.phi_rad) >= p.phi_max_rad and phi_e * inp.phi_rad > 0.0:
             phi_e = 0.0
         phi_ref = sat(inp.phi_rad + phi_e, p.phi_max_rad)
-        return GuidanceOutput(
-            phi_ref_rad=phi_ref,
-            sigma=s,
-            sigma_dot=s_dot,
-            phi_e_rad=phi_ref - inp.phi_rad,
-            u=u,
-        )
+        return new_output(GuidanceOutput, (phi_ref, s, s_dot, phi_ref - inp.phi_rad, u))

@@ -27,13 +27,17 @@ from typing import ClassVar
 
 from core.constants import G_MPS2
 from guidance.base import (
+    NAN,
     GuidanceInput,
     GuidanceOutput,
     check_params,
+    new_output,
     sat,
     smooth_sign,
     wrap_sliding,
 )
+
+_isfinite = math.isfinite
 
 
 def rta_sigma(alpha: float, beta: float, y_m: float, chi_e_rad: float) -> float:
@@ -110,7 +114,8 @@ class RTALaw:
 
     def command(self, inp: GuidanceInput) -> GuidanceOutput:
         """One step of (4.19); returns phi_ref (rad) bounded to +-phi_max, s and s_dot."""
-        inp.check_finite(self.name)
+        if not (_isfinite(sum(inp)) and inp.v_mps > 0 and inp.dt_s > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         p = self.params
         s = rta_sigma(p.alpha, p.beta, inp.y_m, inp.chi_e_rad)  # (4.5)
         s_dot = rta_sigma_dot(  # (4.8)
@@ -120,4 +125,4 @@ class RTALaw:
         if p.feedforward:
             u += math.atan(inp.v_mps * inp.chi_r_dot_radps / G_MPS2)  # (4.19) feed-forward
         phi_ref = sat(u, p.phi_max_rad)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, sigma_dot=s_dot, u=u)
+        return new_output(GuidanceOutput, (phi_ref, s, s_dot, NAN, u))

@@ -1,6 +1,7 @@
 """The run log: one row per control-loop step, the layout a flight data logger can write too.
 
-The column list below is the single source of truth for ``run.csv`` and for
+The column table below is the single source of truth for ``run.csv``, for the loop's row
+builder (:func:`row_function`: each column names the record field it is filled from) and for
 ``docs/log-format.md`` (generated with ``python -m sim.log --doc``). Every column is SI with the
 unit in its name; ``true_*`` columns are simulation truth, the rest is what the flight computer
 had (measurements, what each law saw and returned, commands). A flight log fills the same
@@ -10,133 +11,256 @@ columns and leaves the ``true_*`` ones empty.
 from __future__ import annotations
 
 import argparse
+import re
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True)
 class Column:
-    """One log column: name (with unit suffix), group and description."""
+    """One log column: name (with unit suffix), unit, group, description, and the source of its
+    value, ``"record.field"`` (or ``"record.field == 'value'"`` for a 0/1 column).
+
+    The records are the loop's messages of one step, named in :data:`RECORDS`; the loop's row
+    function is generated from the sources (:func:`row_function`), so a column is filled from the
+    field its definition names and nothing else."""
 
     name: str
+    unit: str
     group: str
     description: str
+    source: str
 
 
-def _c(group: str, *items: tuple[str, str]) -> list[Column]:
-    return [Column(name, group, desc) for name, desc in items]
+RECORDS: dict[str, str] = {
+    "loop": "the loop step: ``step`` (k) and ``t_s`` = k / control_hz",
+    "truth": "sim.plant.Plant.truth() at the loop step (the fields of sim.plant.PlantState)",
+    "true_path": "path manager geometry of the true position and velocity on the active "
+    "segment: ``y_m``, ``chi_e_rad``",
+    "wind": "the wind acting over the coming step: ``north_mps``, ``east_mps``, ``down_mps``",
+    "ahrs": "the latest AHRS sample (sim.sensors.AhrsMeasurement)",
+    "gps": "the latest GPS fix (sim.sensors.GpsMeasurement)",
+    "baro": "the latest barometer sample (sim.sensors.BaroMeasurement)",
+    "pitot": "the latest airspeed sample (sim.sensors.AirspeedMeasurement)",
+    "path": "the path manager's output at the last guidance tick (guidance.path.PathOutput)",
+    "guidance_input": "what the law saw at the last guidance tick (guidance.base.GuidanceInput)",
+    "guidance": "what the law returned at the last guidance tick (guidance.base.GuidanceOutput)",
+    "roll": "the roll autopilot's output (autopilot.base.RollOutput)",
+    "refs": "the hold references: ``altitude_m``, ``airspeed_mps``",
+    "altitude_hold": "the altitude hold's output (autopilot.longitudinal.AltitudeOutput)",
+    "command": "the servo commands sent this step: ``delta_a_rad``, ``delta_e_rad``, "
+    "``delta_r_rad``, ``throttle`` (the autopilot and hold outputs, or the replayed commands "
+    "of an open-loop replay)",
+}
+"""The records a row is built from, in the argument order of the generated row function."""
+
+
+def _c(group: str, *items: tuple[str, str, str, str]) -> list[Column]:
+    return [Column(name, unit, group, desc, src) for name, unit, desc, src in items]
 
 
 COLUMNS: tuple[Column, ...] = tuple(
     _c(
         "time",
-        ("step", "control-loop step index k (integer); t = k / control_hz"),
-        ("t_s", "time since the start of the run, s (derived from the step count)"),
+        ("step", "-", "control-loop step index k (integer); t = k / control_hz", "loop.step"),
+        ("t_s", "s", "time since the start of the run (derived from the step count)", "loop.t_s"),
     )
     + _c(
         "truth",
-        ("true_north_m", "true position north of home, m"),
-        ("true_east_m", "true position east of home, m"),
-        ("true_alt_m", "true altitude above home ground, m"),
-        ("true_vn_mps", "true ground velocity north, m/s"),
-        ("true_ve_mps", "true ground velocity east, m/s"),
-        ("true_vd_mps", "true ground velocity down, m/s"),
-        ("true_ground_speed_mps", "true ground speed, m/s"),
-        ("true_course_rad", "true course atan2(ve, vn), rad"),
-        ("true_airspeed_mps", "true airspeed, m/s"),
-        ("true_phi_rad", "true roll angle, rad (right wing down positive)"),
-        ("true_theta_rad", "true pitch angle, rad"),
-        ("true_psi_rad", "true heading, rad"),
-        ("true_p_radps", "true body roll rate, rad/s"),
-        ("true_q_radps", "true body pitch rate, rad/s"),
-        ("true_r_radps", "true body yaw rate, rad/s"),
-        ("true_alpha_rad", "angle of attack, rad"),
-        ("true_beta_rad", "sideslip angle, rad"),
-        ("true_y_m", "cross-track error of the true position on the segment guidance is on, m"),
-        ("true_chi_e_rad", "intercept course from true course on the active segment, rad"),
+        ("true_north_m", "m", "true position north of home", "truth.north_m"),
+        ("true_east_m", "m", "true position east of home", "truth.east_m"),
+        ("true_alt_m", "m", "true altitude above home ground", "truth.altitude_m"),
+        ("true_vn_mps", "m/s", "true ground velocity north", "truth.vn_mps"),
+        ("true_ve_mps", "m/s", "true ground velocity east", "truth.ve_mps"),
+        ("true_vd_mps", "m/s", "true ground velocity down", "truth.vd_mps"),
+        ("true_ground_speed_mps", "m/s", "true ground speed", "truth.ground_speed_mps"),
+        ("true_course_rad", "rad", "true course atan2(ve, vn)", "truth.course_rad"),
+        ("true_airspeed_mps", "m/s", "true airspeed", "truth.airspeed_mps"),
+        ("true_phi_rad", "rad", "true roll angle (right wing down positive)", "truth.phi_rad"),
+        ("true_theta_rad", "rad", "true pitch angle", "truth.theta_rad"),
+        ("true_psi_rad", "rad", "true heading", "truth.psi_rad"),
+        ("true_p_radps", "rad/s", "true body roll rate", "truth.p_radps"),
+        ("true_q_radps", "rad/s", "true body pitch rate", "truth.q_radps"),
+        ("true_r_radps", "rad/s", "true body yaw rate", "truth.r_radps"),
+        ("true_alpha_rad", "rad", "angle of attack", "truth.alpha_rad"),
+        ("true_beta_rad", "rad", "sideslip angle", "truth.beta_rad"),
+        (
+            "true_y_m",
+            "m",
+            "cross-track error of the true position on the segment guidance is on",
+            "true_path.y_m",
+        ),
+        (
+            "true_chi_e_rad",
+            "rad",
+            "intercept course from true course on the active segment",
+            "true_path.chi_e_rad",
+        ),
         (
             "wind_n_mps",
+            "m/s",
             "wind acting over the step after this row, north (steady + shear + gust + "
-            "turbulence; the vector the air moves TO), m/s",
+            "turbulence; the vector the air moves TO)",
+            "wind.north_mps",
         ),
-        ("wind_e_mps", "the same wind, east, m/s"),
-        ("wind_d_mps", "the same wind, down, m/s"),
+        ("wind_e_mps", "m/s", "the same wind, east", "wind.east_mps"),
+        ("wind_d_mps", "m/s", "the same wind, down", "wind.down_mps"),
     )
     + _c(
         "ahrs",
-        ("ahrs_phi_rad", "AHRS roll (latest 100 Hz sample), rad"),
-        ("ahrs_theta_rad", "AHRS pitch, rad"),
-        ("ahrs_psi_rad", "AHRS yaw, rad"),
-        ("ahrs_p_radps", "AHRS roll rate, rad/s"),
-        ("ahrs_q_radps", "AHRS pitch rate, rad/s"),
-        ("ahrs_r_radps", "AHRS yaw rate, rad/s"),
-        ("ahrs_vn_mps", "AHRS NED velocity north, m/s"),
-        ("ahrs_ve_mps", "AHRS NED velocity east, m/s"),
-        ("ahrs_vd_mps", "AHRS NED velocity down, m/s"),
+        ("ahrs_phi_rad", "rad", "AHRS roll (latest 100 Hz sample)", "ahrs.phi_rad"),
+        ("ahrs_theta_rad", "rad", "AHRS pitch", "ahrs.theta_rad"),
+        ("ahrs_psi_rad", "rad", "AHRS yaw", "ahrs.psi_rad"),
+        ("ahrs_p_radps", "rad/s", "AHRS roll rate", "ahrs.p_radps"),
+        ("ahrs_q_radps", "rad/s", "AHRS pitch rate", "ahrs.q_radps"),
+        ("ahrs_r_radps", "rad/s", "AHRS yaw rate", "ahrs.r_radps"),
+        ("ahrs_vn_mps", "m/s", "AHRS NED velocity north", "ahrs.vn_mps"),
+        ("ahrs_ve_mps", "m/s", "AHRS NED velocity east", "ahrs.ve_mps"),
+        ("ahrs_vd_mps", "m/s", "AHRS NED velocity down", "ahrs.vd_mps"),
     )
     + _c(
         "gps",
-        ("gps_north_m", "GPS position north of home (latest 4 Hz fix), m"),
-        ("gps_east_m", "GPS position east of home, m"),
-        ("gps_alt_m", "GPS altitude above home, m"),
-        ("gps_vn_mps", "GPS ground velocity north, m/s"),
-        ("gps_ve_mps", "GPS ground velocity east, m/s"),
-        ("gps_ground_speed_mps", "GPS ground speed, m/s"),
-        ("gps_course_rad", "GPS course, rad"),
+        ("gps_north_m", "m", "GPS position north of home (latest 4 Hz fix)", "gps.north_m"),
+        ("gps_east_m", "m", "GPS position east of home", "gps.east_m"),
+        ("gps_alt_m", "m", "GPS altitude above home", "gps.altitude_m"),
+        ("gps_vn_mps", "m/s", "GPS ground velocity north", "gps.vn_mps"),
+        ("gps_ve_mps", "m/s", "GPS ground velocity east", "gps.ve_mps"),
+        ("gps_ground_speed_mps", "m/s", "GPS ground speed", "gps.ground_speed_mps"),
+        ("gps_course_rad", "rad", "GPS course", "gps.course_rad"),
     )
     + _c(
         "air data",
-        ("baro_alt_m", "barometric altitude above home (10 Hz), m"),
-        ("baro_climb_mps", "barometric climb rate, m/s"),
-        ("pitot_airspeed_mps", "measured airspeed (pitot), m/s"),
+        ("baro_alt_m", "m", "barometric altitude above home (10 Hz)", "baro.altitude_m"),
+        ("baro_climb_mps", "m/s", "barometric climb rate", "baro.climb_mps"),
+        ("pitot_airspeed_mps", "m/s", "measured airspeed (pitot)", "pitot.airspeed_mps"),
     )
     + _c(
         "path",
-        ("mission_index", "index of the active mission (0, then scheduled changes)"),
-        ("leg_index", "index of the active leg/segment in the mission"),
-        ("segment_is_arc", "1 on an arc or orbit, 0 on a straight line"),
-        ("chi_r_rad", "reference course of the active segment, rad"),
-        ("dist_to_switch_m", "distance to the next waypoint switch, m (NaN on orbits)"),
+        (
+            "mission_index",
+            "-",
+            "index of the active mission (0, then scheduled changes)",
+            "path.mission_index",
+        ),
+        ("leg_index", "-", "index of the active leg/segment in the mission", "path.leg_index"),
+        (
+            "segment_is_arc",
+            "-",
+            "1 on an arc or orbit, 0 on a straight line",
+            "path.segment == 'arc'",
+        ),
+        ("chi_r_rad", "rad", "reference course of the active segment", "path.chi_r_rad"),
+        (
+            "dist_to_switch_m",
+            "m",
+            "distance to the next waypoint switch (inf on orbits and on the last leg of an "
+            "open mission)",
+            "path.dist_to_switch_m",
+        ),
     )
     + _c(
         "guidance input",
-        ("y_m", "cross-track error the law saw, m (positive right of the path)"),
-        ("chi_e_rad", "intercept course chi - chi_R the law saw, rad, wrapped to (-pi, pi]"),
-        ("guid_phi_rad", "roll angle the law saw, rad"),
-        ("guid_v_mps", "ground speed the law saw, m/s"),
-        ("chi_r_dot_radps", "reference course rate the law saw, rad/s"),
-        ("curvature_1pm", "signed path curvature the law saw, 1/m"),
+        (
+            "y_m",
+            "m",
+            "cross-track error the law saw (positive right of the path)",
+            "guidance_input.y_m",
+        ),
+        (
+            "chi_e_rad",
+            "rad",
+            "intercept course chi - chi_R the law saw, wrapped to (-pi, pi]",
+            "guidance_input.chi_e_rad",
+        ),
+        ("guid_phi_rad", "rad", "roll angle the law saw", "guidance_input.phi_rad"),
+        ("guid_v_mps", "m/s", "ground speed the law saw", "guidance_input.v_mps"),
+        (
+            "chi_r_dot_radps",
+            "rad/s",
+            "reference course rate the law saw",
+            "guidance_input.chi_r_dot_radps",
+        ),
+        (
+            "curvature_1pm",
+            "1/m",
+            "signed path curvature the law saw",
+            "guidance_input.curvature_1pm",
+        ),
     )
     + _c(
         "guidance output",
-        ("phi_ref_rad", "roll reference handed to the roll autopilot, rad"),
-        ("phi_e_rad", "roll error output of the roll-error laws (pigc, manifold3d), rad"),
-        ("sigma", "the law's sliding variable (dimensionless/rad)"),
-        ("sigma_dot", "its derivative where the law uses it, 1/s"),
-        ("guid_u", "the law's raw control before bounding (e.g. tan(phi_ref))"),
+        (
+            "phi_ref_rad",
+            "rad",
+            "roll reference handed to the roll autopilot",
+            "guidance.phi_ref_rad",
+        ),
+        (
+            "phi_e_rad",
+            "rad",
+            "roll error output of the roll-error laws (pigc, manifold3d)",
+            "guidance.phi_e_rad",
+        ),
+        ("sigma", "-", "the law's sliding variable (dimensionless/rad)", "guidance.sigma"),
+        ("sigma_dot", "1/s", "its derivative where the law uses it", "guidance.sigma_dot"),
+        (
+            "guid_u",
+            "-",
+            "the law's raw control before bounding (e.g. tan(phi_ref))",
+            "guidance.u",
+        ),
     )
     + _c(
         "autopilot",
-        ("s_a", "roll autopilot sliding variable"),
-        ("delta_a_cmd_rad", "aileron command (thesis delta_a), rad"),
-        ("delta_a_saturated", "1 when the roll autopilot output is at its limit"),
-        ("alt_ref_m", "altitude reference, m"),
-        ("airspeed_ref_mps", "airspeed reference, m/s"),
-        ("theta_ref_rad", "pitch reference of the altitude hold, rad"),
-        ("delta_e_cmd_rad", "elevator command, rad (positive trailing edge down)"),
-        ("delta_r_cmd_rad", "rudder command, rad (positive trailing edge left)"),
-        ("throttle_cmd", "throttle command, 0..1"),
+        ("s_a", "rad/s", "roll autopilot sliding variable", "roll.s"),
+        (
+            "delta_a_cmd_rad",
+            "rad",
+            "aileron command (thesis delta_a) sent to the servo",
+            "command.delta_a_rad",
+        ),
+        (
+            "delta_a_saturated",
+            "-",
+            "1 when the roll autopilot output is at its limit",
+            "roll.saturated",
+        ),
+        ("alt_ref_m", "m", "altitude reference", "refs.altitude_m"),
+        ("airspeed_ref_mps", "m/s", "airspeed reference", "refs.airspeed_mps"),
+        (
+            "theta_ref_rad",
+            "rad",
+            "pitch reference of the altitude hold",
+            "altitude_hold.theta_ref_rad",
+        ),
+        (
+            "delta_e_cmd_rad",
+            "rad",
+            "elevator command (positive trailing edge down)",
+            "command.delta_e_rad",
+        ),
+        (
+            "delta_r_cmd_rad",
+            "rad",
+            "rudder command (positive trailing edge left)",
+            "command.delta_r_rad",
+        ),
+        ("throttle_cmd", "-", "throttle command, 0..1", "command.throttle"),
     )
     + _c(
         "surfaces",
-        ("aileron_rad", "aileron position after the servo, rad"),
-        ("elevator_rad", "elevator position, rad"),
-        ("rudder_rad", "rudder position, rad"),
-        ("throttle", "throttle position, 0..1"),
-        ("rpm", "engine/propeller speed, rev/min"),
+        ("aileron_rad", "rad", "aileron position after the servo", "truth.aileron_rad"),
+        ("elevator_rad", "rad", "elevator position", "truth.elevator_rad"),
+        ("rudder_rad", "rad", "rudder position", "truth.rudder_rad"),
+        ("throttle", "-", "throttle position, 0..1", "truth.throttle"),
+        ("rpm", "rev/min", "engine/propeller speed", "truth.rpm"),
     )
 )
 
@@ -148,14 +272,57 @@ INT_COLUMNS = frozenset(
 FLOAT_FORMAT = "%.10g"
 """CSV float format: 10 significant digits, deterministic and round-trippable enough for logs."""
 
+_SOURCE = re.compile(r"^(?P<record>\w+)\.(?P<field>\w+)(?:\s*==\s*'(?P<value>[^']*)')?$")
+
+
+def parse_source(source: str) -> tuple[str, str, str | None]:
+    """``"record.field"`` -> (record, field, None); ``"record.field == 'v'"`` -> (.., 'v')."""
+    m = _SOURCE.match(source)
+    if m is None:
+        raise ValueError(f"log column source {source!r}: expected 'record.field'")
+    return m["record"], m["field"], m["value"]
+
+
+def row_function(layouts: Mapping[str, Sequence[str]]) -> Callable[..., tuple[Any, ...]]:
+    """Generate the loop's row builder from :data:`COLUMNS`.
+
+    ``layouts`` maps each record of :data:`RECORDS` to the names of its fields in the order
+    the loop's tuple (or NamedTuple) holds them. The result is a function
+    ``row(loop, truth, ..., command)`` (arguments in :data:`RECORDS` order) returning one row
+    in :data:`NAMES` order, each value read by index from the field its column's source names:
+    as fast as a hand-written positional list, and a column can only be filled from its own
+    field. An unknown record or field raises ``ValueError`` when the function is generated.
+    """
+    missing = [r for r in RECORDS if r not in layouts]
+    if missing:
+        raise ValueError(f"row_function: no layout for record(s) {', '.join(missing)}")
+    index = {rec: {f: i for i, f in enumerate(fields)} for rec, fields in layouts.items()}
+    exprs = []
+    for col in COLUMNS:
+        rec, field, value = parse_source(col.source)
+        if rec not in RECORDS:
+            raise ValueError(f"log column {col.name}: unknown record {rec!r} in {col.source!r}")
+        if field not in index[rec]:
+            raise ValueError(
+                f"log column {col.name}: record {rec!r} has no field {field!r} "
+                f"(fields: {', '.join(index[rec])})"
+            )
+        expr = f"{rec}[{index[rec][field]}]"
+        exprs.append(expr if value is None else f"({expr} == {value!r})")
+    code = "def row({}):\n    return ({},)\n".format(", ".join(RECORDS), ", ".join(exprs))
+    namespace: dict[str, Any] = {}
+    exec(compile(code, "<sim.log.row_function>", "exec"), namespace)  # noqa: S102 - our table
+    return namespace["row"]
+
 
 class RunLog:
-    """Row buffer for one run. Rows are appended as lists in :data:`NAMES` order."""
+    """Row buffer for one run: rows (tuples or lists) appended in :data:`NAMES` order, as the
+    generated :func:`row_function` builds them."""
 
     def __init__(self) -> None:
-        self.rows: list[list[float]] = []
+        self.rows: list[Sequence[float]] = []
 
-    def append(self, row: list[float]) -> None:
+    def append(self, row: Sequence[float]) -> None:
         self.rows.append(row)
 
     def __len__(self) -> int:
@@ -163,22 +330,81 @@ class RunLog:
 
     def frame(self) -> pd.DataFrame:
         """The log as a DataFrame with the documented columns."""
-        arr = np.array(self.rows, dtype=float) if self.rows else np.empty((0, len(NAMES)))
-        df = pd.DataFrame(arr, columns=list(NAMES))
-        for name in INT_COLUMNS:
-            df[name] = df[name].astype("int64")
-        return df
+        return frame(self.rows)
+
+
+def frame(rows: Sequence[Sequence[float]]) -> pd.DataFrame:
+    """Rows in :data:`NAMES` order as a DataFrame: float64 columns, the :data:`INT_COLUMNS` as
+    int64."""
+    import pandas as pd  # only where a frame is built (imports cost 0.3 s per process)
+
+    arr = np.array(rows, dtype=float) if len(rows) else np.empty((0, len(NAMES)))
+    df = pd.DataFrame(arr, columns=list(NAMES))
+    for name in INT_COLUMNS:
+        df[name] = df[name].astype("int64")
+    return df
+
+
+def csv_text(df: pd.DataFrame) -> str:
+    """The CSV text of a log, the same bytes as pandas ``df.to_csv(index=False,
+    float_format=FLOAT_FORMAT, na_rep="")`` (tests/test_log_columns.py compares them), about
+    twice as fast: one %-format string for a block of rows. Integer columns are written as
+    integers, floats with :data:`FLOAT_FORMAT`, NaN as an empty field, +-inf as ``inf``/``-inf``.
+    """
+    names = [str(c) for c in df.columns]
+    if any(("," in n or '"' in n or "\n" in n) for n in names):
+        # pandas would quote these names; logs never have them: let pandas do it
+        return df.to_csv(index=False, float_format=FLOAT_FORMAT, na_rep="")
+    columns = []
+    kinds = []
+    for name in names:
+        col = df[name]
+        kind = col.dtype.kind
+        if kind == "f":
+            columns.append(col.to_numpy())
+            kinds.append(FLOAT_FORMAT)
+        elif kind in "iu":
+            columns.append(col.to_numpy())
+            kinds.append("%d")
+        else:
+            return df.to_csv(index=False, float_format=FLOAT_FORMAT, na_rep="")
+    header = ",".join(names) + "\n"
+    n_rows = len(df)
+    if n_rows == 0:
+        return header
+    # rows as Python scalars in row-major order: tolist() of each column gives floats/ints
+    values = list(zip(*[c.tolist() for c in columns], strict=True))
+    row_fmt = ",".join(kinds) + "\n"
+    has_nan = any(
+        k == FLOAT_FORMAT and np.isnan(c).any() for c, k in zip(columns, kinds, strict=True)
+    )
+    parts = []
+    block = 256
+    for i in range(0, n_rows, block):
+        chunk = values[i : i + block]
+        text = (row_fmt * len(chunk)) % tuple(v for row in chunk for v in row)
+        parts.append(text)
+    body = "".join(parts)
+    if has_nan:
+        # "%g" writes NaN as "nan"; pandas writes na_rep "" (no other field can contain
+        # "nan": the other fields are numbers, "inf" or "-inf")
+        body = body.replace("nan", "")
+    return header + body
 
 
 def write_csv(df: pd.DataFrame, path: Path) -> None:
-    """Write a log atomically (temporary file, then rename)."""
+    """Write a log atomically (temporary file, then rename); the bytes of pandas ``to_csv``
+    with :data:`FLOAT_FORMAT` (see :func:`csv_text`)."""
     tmp = path.with_suffix(path.suffix + ".part")
-    df.to_csv(tmp, index=False, float_format=FLOAT_FORMAT, na_rep="")
+    with open(tmp, "w", encoding="utf-8", newline="") as fh:
+        fh.write(csv_text(df))
     tmp.replace(path)
 
 
 def read_csv(path: Path) -> pd.DataFrame:
     """Read a run log (simulated or flight) written in this layout."""
+    import pandas as pd
+
     df = pd.read_csv(path)
     missing = [n for n in NAMES if n not in df.columns and not n.startswith("true_")]
     if missing:
@@ -190,7 +416,7 @@ def read_csv(path: Path) -> pd.DataFrame:
 
 
 def markdown_doc() -> str:
-    """docs/log-format.md, generated from :data:`COLUMNS`."""
+    """docs/log-format.md, generated from :data:`COLUMNS` and :data:`RECORDS`."""
     lines = [
         "# Run log format (`run.csv`)",
         "",
@@ -213,13 +439,25 @@ def markdown_doc() -> str:
         "moment; elevator positive trailing edge down; rudder positive trailing edge left; wind",
         "components are the vector the air moves TO.",
         "",
+        "Each column's *source* is the record and field the loop fills it from (the loop's row",
+        "function is generated from this table, so no column can be filled from another field):",
+        "",
+        "| record | what it is |",
+        "|---|---|",
     ]
+    lines += [f"| `{name}` | {what} |" for name, what in RECORDS.items()]
     group = None
     for col in COLUMNS:
         if col.group != group:
             group = col.group
-            lines += ["", f"## {group}", "", "| column | description |", "|---|---|"]
-        lines.append(f"| `{col.name}` | {col.description} |")
+            lines += [
+                "",
+                f"## {group}",
+                "",
+                "| column | unit | description | source |",
+                "|---|---|---|---|",
+            ]
+        lines.append(f"| `{col.name}` | {col.unit} | {col.description} | `{col.source}` |")
     return "\n".join(lines) + "\n"
 
 

@@ -1,16 +1,18 @@
 """The closed loop: JSBSim physics, multi-rate sensors, wind, and the two-loop guidance chain.
 
-A run is a pure function of (scenario, seed): :func:`run` builds every piece from the scenario,
-steps the physics an integer number of times, and returns the log and its metrics. It holds no
-global state, so it can be called in a worker process (Monte Carlo sweeps).
+A run is a pure function of (scenario, seed): :func:`run` builds the plant and the
+:class:`sim.chain.Chain` from the scenario, :func:`fly` steps them an integer number of times,
+and the result carries the log and its metrics. Nothing is global, so it can be called in a
+worker process (Monte Carlo sweeps); a :class:`sim.context.RunContext` keeps what a worker can
+reuse between runs where reusing it is exactly the same computation.
 
 Timing: the physics runs at ``physics_hz`` (200 Hz). The controller loop runs every
 ``physics_hz // control_hz`` physics steps (50 Hz): path manager and guidance (in the first loop
 step at or after each of their ``physics_hz // guidance_hz``-step ticks), roll autopilot,
 altitude and airspeed holds and yaw damper, then the servo commands. Sensors sample the truth
 on their own ticks (AHRS 100 Hz, GPS 4 Hz, barometer 10 Hz, pitot 50 Hz), including ticks that
-fall between loop steps. Time is always ``step / rate``; nothing accumulates ``t += dt``.
-Controllers see only measurements.
+fall between loop steps (see :mod:`sim.chain` for which of those need the truth). Time is
+always ``step / rate``; nothing accumulates ``t += dt``. Controllers see only measurements.
 """
 
 from __future__ import annotations
@@ -18,36 +20,39 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol
 
-import numpy as np
-import pandas as pd
-
-from autopilot.base import RollInput
-from autopilot.longitudinal import (
-    AirspeedHold,
-    AirspeedInput,
-    AltitudeHold,
-    AltitudeInput,
-    YawDamper,
-    YawInput,
-)
-from autopilot.registry import make_roll_autopilot
-from guidance.path import PathManager
-from guidance.registry import make_law
-from sim.log import NAMES, RunLog
+from autopilot.base import RollInput, RollOutput
+from autopilot.longitudinal import AirspeedInput, AltitudeInput, AltitudeOutput, YawInput
+from guidance.base import GuidanceInput, GuidanceOutput
+from guidance.path import PathOutput
+from sim.chain import CONSUME, MEASURE, Chain
+from sim.log import row_function
 from sim.metrics import Metrics, compute
-from sim.scenario import Scenario
-from sim.sensors import SensorSuite
-from sim.wind import WindField
+from sim.plant import TRUTH_FIELDS
+from sim.sensors import (
+    AhrsMeasurement,
+    AirspeedMeasurement,
+    BaroMeasurement,
+    GpsMeasurement,
+    measurement_fields,
+)
 
-NAN = math.nan
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from sim.context import RunContext
+    from sim.scenario import Scenario
+
 STALL_MARGIN = 0.85
 """A run stalls when airspeed < STALL_MARGIN x the model's stall speed, or alpha > alpha_stall,
 for longer than STALL_PERSIST_S."""
 STALL_PERSIST_S = 1.0
 MAX_BANK_RAD = math.radians(85.0)
 """Beyond this bank the run is declared a loss of control."""
+SEED_MAX = 2**32 - 1
+"""Largest seed (numpy's SeedSequence takes any non-negative integer; the CLI and the sweeps
+keep to 32 bits so a seed is portable)."""
 
 
 @dataclass(frozen=True)
@@ -57,10 +62,12 @@ class RunResult:
     log: pd.DataFrame
     metrics: Metrics
     status: str
-    """``completed``, ``diverged`` (left the envelope) or ``crashed`` (an exception in the
-    chain); the log holds every step flown until then."""
+    """``completed``, ``diverged`` (left the envelope), ``crashed`` (an exception in the
+    chain) or ``interrupted`` (``stop()`` returned True); the log holds every step flown until
+    then."""
     reason: str
-    """Why the run ended (``duration reached`` or the divergence reason)."""
+    """Why the run ended (``duration reached``, the divergence reason, ``interrupted at t =
+    X.XX s``)."""
     seed: int
     trim: Any = None
 
@@ -74,31 +81,283 @@ class SetupError(ValueError):
     the CLI exits 2 and writes nothing)."""
 
 
-def _check_truth(
-    s: Any, t_s: float, stall_timer: list[float], dt: float, stall_v: float, alpha_stall: float
-) -> None:
-    if not (
-        math.isfinite(s.north_m)
-        and math.isfinite(s.altitude_m)
-        and math.isfinite(s.phi_rad)
-        and math.isfinite(s.airspeed_mps)
-    ):
-        raise Divergence(f"non-finite plant state at t = {t_s:.2f} s")
-    if s.altitude_m <= 0.0:
-        raise Divergence(f"ground impact at t = {t_s:.2f} s")
-    if abs(s.phi_rad) > MAX_BANK_RAD:
-        raise Divergence(
-            f"loss of control at t = {t_s:.2f} s: |bank| = {math.degrees(abs(s.phi_rad)):.0f} deg"
+class CommandSource(Protocol):
+    """Open-loop replay: the surface commands of loop step ``k`` (e.g. from a flight log)."""
+
+    def surface_commands(self, k: int) -> tuple[float, float, float, float]:
+        """(delta_a_rad, delta_e_rad, delta_r_rad, throttle) for loop step ``k``."""
+        ...
+
+
+@dataclass(frozen=True)
+class Flight:
+    """What :func:`fly` returns: the rows flown and how the flight ended."""
+
+    rows: list[tuple[Any, ...]]
+    status: str
+    reason: str
+
+
+# The records a log row is built from, in sim.log.RECORDS order, with their field layouts.
+_LAYOUTS: dict[str, tuple[str, ...]] = {
+    "loop": ("step", "t_s"),
+    "truth": TRUTH_FIELDS,
+    "true_path": ("y_m", "chi_e_rad"),
+    "wind": ("north_mps", "east_mps", "down_mps"),
+    "ahrs": measurement_fields(AhrsMeasurement),
+    "gps": measurement_fields(GpsMeasurement),
+    "baro": measurement_fields(BaroMeasurement),
+    "pitot": measurement_fields(AirspeedMeasurement),
+    "path": PathOutput._fields,
+    "guidance_input": GuidanceInput._fields,
+    "guidance": GuidanceOutput._fields,
+    "roll": RollOutput._fields,
+    "refs": ("altitude_m", "airspeed_mps"),
+    "altitude_hold": AltitudeOutput._fields,
+    "command": ("delta_a_rad", "delta_e_rad", "delta_r_rad", "throttle"),
+}
+_ROW = row_function(_LAYOUTS)
+"""The log row of one loop step, generated once from sim.log.COLUMNS."""
+
+_new = tuple.__new__  # a NamedTuple record from all its fields (autopilot.base.new_record)
+_isfinite = math.isfinite
+
+
+def _non_finite_reason(t_s: float) -> str:
+    return f"non-finite plant state at t = {t_s:.2f} s"
+
+
+def fly(
+    chain: Chain,
+    plant: Any,
+    n_steps: int,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+    stop: Callable[[], bool] | None = None,
+    commands: CommandSource | None = None,
+) -> Flight:
+    """Step ``plant`` (trimmed, wind configured) with ``chain`` for ``n_steps`` loop steps.
+
+    Per loop step: the truth is read once and checked (non-finite state, ground impact, loss
+    of control, stall), the sensors that tick at the step sample it, the wind is set for the
+    coming step, guidance runs on its ticks, the roll autopilot, holds and yaw damper run, the
+    servo commands are sent (or ``commands.surface_commands(k)`` in an open-loop replay, with
+    everything else running as usual), the row is logged, and the physics is flown to the next
+    loop step, with the sensor ticks in between (:class:`sim.chain.Schedule`). ``stop()`` is
+    checked once per loop step; ``progress(k, n)`` is called every second of simulated time.
+    """
+    schedule = chain.schedule
+    # the pattern as plain tuples (unpacked once per step: cheaper than attribute reads)
+    phases = [
+        (
+            ph.ahrs,
+            ph.push,
+            ph.gps,
+            ph.baro,
+            ph.pitot,
+            ph.guidance,
+            tuple(
+                (ev.offset, ev.run, ev.read, ev.ahrs, ev.push, ev.gps, ev.baro, ev.pitot)
+                for ev in ph.events
+            ),
+            ph.tail,
         )
-    if s.airspeed_mps < STALL_MARGIN * stall_v or s.alpha_rad > alpha_stall:
-        stall_timer[0] += dt
-        if stall_timer[0] >= STALL_PERSIST_S:
-            raise Divergence(
-                f"stall at t = {t_s:.2f} s: airspeed {s.airspeed_mps:.1f} m/s, "
-                f"alpha {math.degrees(s.alpha_rad):.1f} deg"
+        for ph in schedule.phases
+    ]
+    n_pattern = len(phases)
+    n_ctrl = schedule.n_ctrl
+    lagged = schedule.gps_lagged
+    dt = chain.dt_ctrl_s
+    dt_guid = chain.dt_guid_s
+    control_hz = chain.control_hz
+    sensors, wind, path, law = chain.sensors, chain.wind, chain.path, chain.law
+    ahrs, gps, baro, pitot_sensor = sensors.ahrs, sensors.gps, sensors.baro, sensors.airspeed
+    ahrs_measure, ahrs_consume = ahrs.measure, ahrs.consume
+    gps_push, gps_measure, gps_consume = gps.push_values, gps.measure, gps.consume
+    baro_measure, baro_consume = baro.measure, baro.consume
+    pitot_measure, pitot_consume = pitot_sensor.measure, pitot_sensor.consume
+    wind_update = wind.update
+    path_update, path_geometry = path.update, path.geometry
+    law_command = law.command
+    roll_command = chain.roll.command
+    alt_command = chain.altitude_hold.command
+    spd_command = chain.airspeed_hold.command
+    yaw_command = chain.yaw_damper.command
+    alt_ref, v_ref = chain.altitude_ref_m, chain.airspeed_ref_mps
+    refs = (alt_ref, v_ref)
+    read_truth = plant.truth
+    fdm_run = plant.fdm.run
+    set_controls = plant.set_controls
+    replay = commands.surface_commands if commands is not None else None
+    row = _ROW
+    rows: list[tuple[Any, ...]] = []
+    append = rows.append
+    stall_v, alpha_stall = plant.stall_speed_mps, plant.alpha_stall_rad
+    stall_limit = STALL_MARGIN * stall_v
+    stall_timer = 0.0
+    sw = (0.0, 0.0, 0.0)  # the wind vector set for the previous step
+    nan = math.nan
+    ah = gp = ba = pi = pout = ginp = gout = None
+    status, reason = "completed", "duration reached"
+    k = 0
+    try:
+        for k in range(n_steps):
+            if stop is not None and stop():
+                status, reason = "interrupted", f"interrupted at t = {k * dt:.2f} s"
+                break
+            step = k * n_ctrl
+            t = k * dt
+            (tick_ahrs, tick_push, tick_gps, tick_baro, tick_pitot, tick_guidance, events,
+             tail) = phases[k % n_pattern]  # fmt: skip
+            tr = read_truth()
+            (n, e, _, alt, vn, ve, vd, _, crs, vt, phi, th, psi, p, q, r, alpha, _, _, _, _, _,
+             _, wnt, wet, wdt) = tr  # fmt: skip
+            # the checks of the truth that end a run, once per loop step
+            if not _isfinite(n + alt + phi + vt) and not (
+                _isfinite(n) and _isfinite(alt) and _isfinite(phi) and _isfinite(vt)
+            ):
+                raise Divergence(_non_finite_reason(t))
+            if alt <= 0.0:
+                raise Divergence(f"ground impact at t = {t:.2f} s")
+            if abs(phi) > MAX_BANK_RAD:
+                raise Divergence(
+                    f"loss of control at t = {t:.2f} s: |bank| = {math.degrees(abs(phi)):.0f} deg"
+                )
+            if vt < stall_limit or alpha > alpha_stall:
+                stall_timer += dt
+                if stall_timer >= STALL_PERSIST_S:
+                    raise Divergence(
+                        f"stall at t = {t:.2f} s: airspeed {vt:.1f} m/s, "
+                        f"alpha {math.degrees(alpha):.1f} deg"
+                    )
+            else:
+                stall_timer = 0.0
+
+            # sensors that tick at this step (every sample at a loop step is read)
+            if tick_ahrs:
+                ah = ahrs_measure(step, phi, th, psi, p, q, r, vn, ve, vd)
+            if lagged and (tick_push or k == 0):
+                gps_push(step, n, e, alt, vn, ve)
+            if tick_gps:
+                gp = gps_measure(step, n, e, alt, vn, ve)
+            if tick_baro:
+                ba = baro_measure(step, alt, vd)
+            if tick_pitot:
+                pi = pitot_measure(step, vt)
+            a_phi, a_theta, a_p, a_q, a_r = ah[1], ah[2], ah[4], ah[5], ah[6]
+            v_meas = pi[1]
+
+            # wind over the coming step; the log adds JSBSim's own turbulence (the part of its
+            # total wind we did not set; zero unless the milspec/tustin models run), one step old
+            ws = wind_update(plant, t, alt, vt, dt)
+            wl = (ws[0] + (wnt - sw[0]), ws[1] + (wet - sw[1]), ws[2] + (wdt - sw[2]))
+            sw = ws
+
+            # outer loop on the guidance ticks (GPS-limited data)
+            if tick_guidance:
+                pout = path_update(gp[1], gp[2], gp[4], gp[5], t)
+                ginp = pout.guidance_input(a_phi, dt_guid)
+                gout = law_command(ginp)
+            true_path = path_geometry(n, e, vn, ve)
+
+            # inner loops at the control rate
+            rout = roll_command(_new(RollInput, (gout[0], a_phi, a_p, dt, v_meas)))
+            lon = alt_command(_new(AltitudeInput, (alt_ref, ba[1], ba[2], a_theta, a_q, a_phi, dt)))
+            throttle = spd_command(_new(AirspeedInput, (v_ref, v_meas, dt)))[0]
+            rudder = yaw_command(_new(YawInput, (a_r, a_phi, v_meas, dt)))[0]
+            if replay is None:
+                cmd = (rout[0], lon[0], rudder, throttle)
+            else:
+                cmd = tuple(float(c) for c in replay(k))
+            set_controls(*cmd)
+            append(
+                row(
+                    (k, t),
+                    tr,
+                    true_path,
+                    wl,
+                    ah,
+                    gp,
+                    ba,
+                    pi,
+                    pout,
+                    ginp,
+                    gout,
+                    rout,
+                    refs,
+                    lon,
+                    cmd,
+                )  # fmt: skip
             )
+
+            # physics to the next loop step, with the sensor ticks in between
+            for offset, n_run, read, ev_ahrs, ev_push, ev_gps, ev_baro, ev_pitot in events:
+                for _ in range(n_run):
+                    fdm_run()
+                x = step + offset
+                if read:
+                    (n, e, _, alt, vn, ve, vd, _, _, vt, phi, th, psi, p, q, r, *_) = read_truth()
+                else:
+                    n = e = alt = vn = ve = vd = vt = phi = th = psi = p = q = r = nan
+                if ev_ahrs == CONSUME:
+                    ahrs_consume()
+                elif ev_ahrs == MEASURE:
+                    ah = ahrs_measure(x, phi, th, psi, p, q, r, vn, ve, vd)
+                if ev_push:
+                    gps_push(x, n, e, alt, vn, ve)
+                if ev_gps == CONSUME:
+                    gps_consume()
+                elif ev_gps == MEASURE:
+                    gp = gps_measure(x, n, e, alt, vn, ve)
+                if ev_baro == CONSUME:
+                    baro_consume()
+                elif ev_baro == MEASURE:
+                    ba = baro_measure(x, alt, vd)
+                if ev_pitot == CONSUME:
+                    pitot_consume()
+                elif ev_pitot == MEASURE:
+                    pi = pitot_measure(x, vt)
+            for _ in range(tail):
+                fdm_run()
+            if progress is not None and (k + 1) % control_hz == 0:
+                progress(k + 1, n_steps)
+    except Divergence as exc:
+        status, reason = "diverged", str(exc)
+    except (ValueError, ArithmeticError) as exc:
+        status, reason = "diverged", f"{type(exc).__name__} at t = {k * dt:.2f} s: {exc}"
+    except Exception as exc:  # a defect, not a flight outcome: keep the log, say where
+        status, reason = "crashed", f"{type(exc).__name__} at t = {k * dt:.2f} s: {exc}"
+    return Flight(rows, status, reason)
+
+
+def check_run_inputs(scenario: Scenario, seed: Any, duration_s: Any) -> tuple[int, int]:
+    """(seed, number of loop steps) for a run, or ``ValueError`` saying what is wrong: the seed
+    must be an integer 0..2**32-1 (no silent truncation of 1.5), ``duration_s`` > 0 and at
+    least one loop step."""
+    if seed is None:
+        seed = scenario.seed
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        if not (hasattr(seed, "__index__") and not isinstance(seed, float)):
+            raise ValueError(f"seed={seed!r}: must be an integer 0..{SEED_MAX}")
+        seed = seed.__index__()
+    if not 0 <= seed <= SEED_MAX:
+        raise ValueError(f"seed={seed!r}: must be an integer 0..{SEED_MAX}")
+    control_hz = scenario.rates.control_hz
+    if duration_s is None:
+        duration = scenario.duration_s
     else:
-        stall_timer[0] = 0.0
+        if isinstance(duration_s, bool) or not isinstance(duration_s, (int, float)):
+            raise ValueError(f"duration_s={duration_s!r}: must be a number of seconds > 0")
+        if not (math.isfinite(duration_s) and duration_s > 0.0):
+            raise ValueError(f"duration_s={duration_s!r}: must be a finite number of seconds > 0")
+        duration = min(float(duration_s), scenario.duration_s)
+    n_steps = int(round(duration * control_hz))
+    if n_steps < 1:
+        raise ValueError(
+            f"duration_s={duration!r}: shorter than one loop step ({1.0 / control_hz:g} s at "
+            f"control_hz = {control_hz})"
+        )
+    return seed, n_steps
 
 
 def run(
@@ -106,242 +365,40 @@ def run(
     seed: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     duration_s: float | None = None,
+    *,
+    stop: Callable[[], bool] | None = None,
+    context: RunContext | None = None,
+    commands: CommandSource | None = None,
 ) -> RunResult:
     """Fly ``scenario`` with ``seed`` (default: the scenario's) and return log and metrics.
 
-    ``duration_s`` shortens the run (CI smoke runs). ``progress(k, n)`` is called every second
-    of simulated time.
+    ``duration_s`` shortens the run (CI smoke runs); ``progress(k, n)`` is called every second
+    of simulated time; ``stop()`` is checked once per loop step and ends the run as
+    ``interrupted`` with the log flown so far; ``context`` (a long-lived
+    :class:`sim.context.RunContext`) reuses what earlier runs in this process computed where
+    that is exactly the same computation (same bytes as a run alone); ``commands`` replays
+    surface commands open loop (:class:`CommandSource`). Bad ``seed`` or ``duration_s``:
+    ``ValueError``; a chain that refuses the scenario: :class:`SetupError`.
     """
-    from sim.plant import InitialConditions, Plant  # jsbsim only where the plant is needed
+    from sim.context import RunContext  # the plant (jsbsim) only where a run needs it
 
-    seed = scenario.seed if seed is None else int(seed)
-    rates = scenario.rates
-    physics_hz, control_hz, guidance_hz = rates.physics_hz, rates.control_hz, rates.guidance_hz
-    n_ctrl = physics_hz // control_hz
-    p_guid = physics_hz // guidance_hz  # guidance period in physics steps
-    dt_ctrl = 1.0 / control_hz
-    dt_guid = 1.0 / guidance_hz
-    duration = scenario.duration_s if duration_s is None else min(duration_s, scenario.duration_s)
-    n_steps = int(round(duration * control_hz))
-
+    seed, n_steps = check_run_inputs(scenario, seed, duration_s)
+    ctx = context if context is not None else RunContext()
+    plant, trim = ctx.trimmed_plant(scenario)
     try:
-        # One generator per run, handed to every noise source in a fixed order.
-        rng = np.random.default_rng(seed)
-        sensors = SensorSuite(scenario.sensor_params(), rng, physics_hz)
-        wind = WindField(scenario.wind_params(), rng)
-
-        plant = Plant(physics_hz=physics_hz)
-        trim = plant.reset(InitialConditions(**scenario.plant_ic()))
-        wind.configure(plant)
-
-        mission, schedule = scenario.mission()
-        lead = scenario.mission_spec.switch_lead_s
-        path = PathManager(mission, schedule, switch_lead_s=lead)
-        law = make_law(scenario.guidance.law, scenario.guidance_overrides())
-        roll_ap = make_roll_autopilot(scenario.autopilot.roll.law, scenario.roll_overrides())
-        alt_hold = AltitudeHold(scenario.altitude_params(trim))
-        spd_hold = AirspeedHold(scenario.airspeed_params(trim))
-        yaw_damper = YawDamper(scenario.yaw_damper_params(trim))
-        alt_ref, v_ref = scenario.references()
+        chain = Chain(scenario, trim, seed)
     except ValueError as exc:
         raise SetupError(f"{scenario.source}: {exc}") from None
+    chain.wind.configure(plant)
+    flight = fly(chain, plant, n_steps, progress=progress, stop=stop, commands=commands)
+    from sim.log import frame
 
-    # Sensor tick periods in physics steps; the loop samples each on its own ticks.
-    periods = sensors.tick_periods  # dict name -> steps
-    p_ahrs, p_gps, p_baro, p_pitot = (
-        periods["ahrs"],
-        periods["gps"],
-        periods["baro"],
-        periods["airspeed"],
-    )
-
-    def sample_sensors(step: int, truth: Any) -> None:
-        if step % p_ahrs == 0:
-            sensors.ahrs.sample(step, truth)
-            sensors.gps.push(step, truth)
-        if step % p_gps == 0:
-            sensors.gps.sample(step, truth)
-        if step % p_baro == 0:
-            sensors.baro.sample(step, truth)
-        if step % p_pitot == 0:
-            sensors.airspeed.sample(step, truth)
-
-    # Physics offsets inside one control interval where some sensor ticks.
-    sub_ticks: list[list[int]] = []
-    lcm_period = math.lcm(p_ahrs, p_gps, p_baro, p_pitot, n_ctrl)
-    for start in range(0, lcm_period, n_ctrl):
-        sub_ticks.append(
-            [
-                j
-                for j in range(1, n_ctrl)
-                if any((start + j) % p == 0 for p in (p_ahrs, p_gps, p_baro, p_pitot))
-            ]
-        )
-    n_pattern = len(sub_ticks)
-
-    log = RunLog()
-    stall_timer = [0.0]
-    set_wind = (0.0, 0.0, 0.0)
-    k = 0
-    status, reason = "completed", "duration reached"
-    stall_v, alpha_stall = plant.stall_speed_mps, plant.alpha_stall_rad
-    progress_every = control_hz
-
-    try:
-        for k in range(n_steps):
-            step = k * n_ctrl
-            t = k * dt_ctrl
-            truth = plant.state()
-            _check_truth(truth, t, stall_timer, dt_ctrl, stall_v, alpha_stall)
-            sample_sensors(step, truth)
-            ahrs, gps, baro, pitot = (
-                sensors.ahrs.last,
-                sensors.gps.last,
-                sensors.baro.last,
-                sensors.airspeed.last,
-            )
-            wn, we, wd = wind.update(plant, t, truth.altitude_m, truth.airspeed_mps, dt_ctrl)
-            # Log the wind acting over the coming step: what was just set, plus JSBSim's own
-            # turbulence (the part of JSBSim's total wind we did not set; zero unless the
-            # milspec/tustin models run), one step old.
-            wn += truth.wind_n_mps - set_wind[0]
-            we += truth.wind_e_mps - set_wind[1]
-            wd += truth.wind_d_mps - set_wind[2]
-            set_wind = wind.last_set
-
-            # Outer loop: path manager and guidance on the guidance ticks (GPS-limited data).
-            # ... in the first loop step at or after each guidance tick (a 4 Hz guidance
-            # synchronous with the GPS runs in the 50 Hz frame after each fix).
-            if k == 0 or step // p_guid != (step - n_ctrl) // p_guid:
-                pout = path.update(gps.north_m, gps.east_m, gps.vn_mps, gps.ve_mps, t)
-                ginp = pout.guidance_input(ahrs.phi_rad, dt_guid)
-                gout = law.command(ginp)
-            true_y, true_chi_e = path.geometry(
-                truth.north_m, truth.east_m, truth.vn_mps, truth.ve_mps
-            )
-
-            # Inner loops at the control rate.
-            rout = roll_ap.command(
-                RollInput(gout.phi_ref_rad, ahrs.phi_rad, ahrs.p_radps, dt_ctrl, pitot.airspeed_mps)
-            )
-            lon = alt_hold.command(
-                AltitudeInput(
-                    alt_ref,
-                    baro.altitude_m,
-                    baro.climb_mps,
-                    ahrs.theta_rad,
-                    ahrs.q_radps,
-                    ahrs.phi_rad,
-                    dt_ctrl,
-                )
-            )
-            thr = spd_hold.command(AirspeedInput(v_ref, pitot.airspeed_mps, dt_ctrl)).throttle
-            rud = yaw_damper.command(
-                YawInput(ahrs.r_radps, ahrs.phi_rad, pitot.airspeed_mps, dt_ctrl)
-            ).rudder_rad
-            plant.set_controls(rout.delta_a_rad, lon.elevator_rad, rud, thr)
-
-            log.append(
-                [
-                    k,
-                    t,
-                    truth.north_m,
-                    truth.east_m,
-                    truth.altitude_m,
-                    truth.vn_mps,
-                    truth.ve_mps,
-                    truth.vd_mps,
-                    truth.ground_speed_mps,
-                    truth.course_rad,
-                    truth.airspeed_mps,
-                    truth.phi_rad,
-                    truth.theta_rad,
-                    truth.psi_rad,
-                    truth.p_radps,
-                    truth.q_radps,
-                    truth.r_radps,
-                    truth.alpha_rad,
-                    truth.beta_rad,
-                    true_y,
-                    true_chi_e,
-                    wn,
-                    we,
-                    wd,
-                    ahrs.phi_rad,
-                    ahrs.theta_rad,
-                    ahrs.psi_rad,
-                    ahrs.p_radps,
-                    ahrs.q_radps,
-                    ahrs.r_radps,
-                    ahrs.vn_mps,
-                    ahrs.ve_mps,
-                    ahrs.vd_mps,
-                    gps.north_m,
-                    gps.east_m,
-                    gps.altitude_m,
-                    gps.vn_mps,
-                    gps.ve_mps,
-                    gps.ground_speed_mps,
-                    gps.course_rad,
-                    baro.altitude_m,
-                    baro.climb_mps,
-                    pitot.airspeed_mps,
-                    pout.mission_index,
-                    pout.leg_index,
-                    1 if pout.segment == "arc" else 0,
-                    pout.chi_r_rad,
-                    pout.dist_to_switch_m,
-                    ginp.y_m,
-                    ginp.chi_e_rad,
-                    ginp.phi_rad,
-                    ginp.v_mps,
-                    ginp.chi_r_dot_radps,
-                    ginp.curvature_1pm,
-                    gout.phi_ref_rad,
-                    gout.phi_e_rad,
-                    gout.sigma,
-                    gout.sigma_dot,
-                    gout.u,
-                    rout.s,
-                    rout.delta_a_rad,
-                    1 if rout.saturated else 0,
-                    alt_ref,
-                    v_ref,
-                    lon.theta_ref_rad,
-                    lon.elevator_rad,
-                    rud,
-                    thr,
-                    truth.aileron_rad,
-                    truth.elevator_rad,
-                    truth.rudder_rad,
-                    truth.throttle,
-                    truth.rpm,
-                ]
-            )
-
-            # Physics to the next loop step, sampling sensors that tick in between.
-            done = 0
-            for j in sub_ticks[k % n_pattern]:
-                plant.run_steps(j - done)
-                done = j
-                sample_sensors(step + j, plant.state())
-            plant.run_steps(n_ctrl - done)
-            if progress is not None and (k + 1) % progress_every == 0:
-                progress(k + 1, n_steps)
-    except Divergence as exc:
-        status, reason = "diverged", str(exc)
-    except (ValueError, ArithmeticError) as exc:
-        status, reason = "diverged", f"{type(exc).__name__} at t = {k * dt_ctrl:.2f} s: {exc}"
-    except Exception as exc:  # a defect, not a flight outcome: keep the log, say where
-        status, reason = "crashed", f"{type(exc).__name__} at t = {k * dt_ctrl:.2f} s: {exc}"
-
-    df = log.frame()
-    assert list(df.columns) == list(NAMES)
+    df = frame(flight.rows)
     return RunResult(
         log=df,
-        metrics=compute(df, completed=status == "completed"),
-        status=status,
-        reason=reason,
+        metrics=compute(df, completed=flight.status == "completed"),
+        status=flight.status,
+        reason=flight.reason,
         seed=seed,
         trim=trim,
     )

@@ -159,7 +159,14 @@ class PlantState:
 
 
 _STATE_FIELDS = tuple(f.name for f in fields(PlantState))
+TRUTH_FIELDS: tuple[str, ...] = _STATE_FIELDS[1:]
+"""Order of the values :meth:`Plant.truth` returns (the PlantState fields after ``t_s``)."""
 _new_object = object.__new__
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+_remainder = math.remainder
+_hypot = math.hypot
+_atan2 = math.atan2
 
 
 def default_aircraft_root() -> Path:
@@ -361,7 +368,6 @@ class Plant:
         ]
         self._n_rpm = n("propulsion/engine/propeller-rpm")
         state_names = (
-            "simulation/sim-time-sec",
             "position/lat-geod-rad",
             "position/long-gc-rad",
             "position/h-sl-ft",
@@ -386,8 +392,9 @@ class Plant:
             "atmosphere/total-wind-east-fps",
             "atmosphere/total-wind-down-fps",
         )
-        self._state_getters = tuple(n(name).get_double_value for name in state_names)
+        self._truth_getters = tuple(n(name).get_double_value for name in state_names)
         self._cmd_setters = tuple(node.set_double_value for node in self._n_cmd)
+        self._gust_setters = tuple(node.set_double_value for node in self._n_gust)
 
     # ----------------------------------------------------------------------------------------
     # basic API
@@ -421,51 +428,55 @@ class Plant:
         s[2](rudder_rad)
         s[3](min(1.0, max(0.0, throttle)))
 
-    def state(self) -> PlantState:
-        """Truth state (SI) now. psi_rad and course_rad are wrapped to (-pi, pi]."""
-        (t, lat, lon, h_ft, vn, ve, vd, vt, phi, theta, psi, p, q, r, alpha, beta, da, de, dr,
-         thr, rpm, wn, we, wd) = [g() for g in self._state_getters]  # fmt: skip
+    def truth(self) -> tuple[float, ...]:
+        """Truth state now as a plain tuple in :data:`TRUTH_FIELDS` order (the fields of
+        :class:`PlantState` after ``t_s``): the loop's one read per step. psi_rad and
+        course_rad are wrapped to (-pi, pi]."""
+        (lat, lon, h_ft, vn, ve, vd, vt, phi, theta, psi, p, q, r, alpha, beta, da, de, dr,
+         thr, rpm, wn, we, wd) = [g() for g in self._truth_getters]  # fmt: skip
         alt = h_ft * FT - self._home_alt_m
         vn *= FT
         ve *= FT
-        if psi > math.pi:
-            psi -= 2.0 * math.pi
+        if psi > _PI:
+            psi -= _TWO_PI
+        return (
+            (lat - self._home_lat_rad) * self._r_m,  # north_m
+            _remainder(lon - self._home_lon_rad, _TWO_PI) * self._r_n * self._cos_lat0,  # east_m
+            -alt,  # down_m
+            alt,  # altitude_m
+            vn,
+            ve,
+            vd * FT,
+            _hypot(vn, ve),  # ground_speed_mps
+            _atan2(ve, vn),  # course_rad
+            vt * FT,  # airspeed_mps
+            phi,
+            theta,
+            psi,
+            p,
+            q,
+            r,
+            alpha,
+            beta,
+            da,
+            de,
+            dr,
+            thr,
+            rpm,
+            wn * FT,
+            we * FT,
+            wd * FT,
+        )
+
+    def state(self) -> PlantState:
+        """Truth state (SI) now, as a frozen :class:`PlantState` (the values of
+        :meth:`truth` and the time since the reset). psi_rad and course_rad are wrapped to
+        (-pi, pi]."""
+        t = self._n_time.get_double_value() - self._t0_s
         # Fast construction of the frozen dataclass (its generated __init__ costs about 4 us
         # for 27 fields through object.__setattr__; this fills the instance dict directly).
         st = _new_object(PlantState)
-        st.__dict__.update(
-            {
-                "t_s": t - self._t0_s,
-                "north_m": (lat - self._home_lat_rad) * self._r_m,
-                "east_m": math.remainder(lon - self._home_lon_rad, 2.0 * math.pi)
-                * self._r_n
-                * self._cos_lat0,
-                "down_m": -alt,
-                "altitude_m": alt,
-                "vn_mps": vn,
-                "ve_mps": ve,
-                "vd_mps": vd * FT,
-                "ground_speed_mps": math.hypot(vn, ve),
-                "course_rad": math.atan2(ve, vn),
-                "airspeed_mps": vt * FT,
-                "phi_rad": phi,
-                "theta_rad": theta,
-                "psi_rad": psi,
-                "p_radps": p,
-                "q_radps": q,
-                "r_radps": r,
-                "alpha_rad": alpha,
-                "beta_rad": beta,
-                "aileron_rad": da,
-                "elevator_rad": de,
-                "rudder_rad": dr,
-                "throttle": thr,
-                "rpm": rpm,
-                "wind_n_mps": wn * FT,
-                "wind_e_mps": we * FT,
-                "wind_d_mps": wd * FT,
-            }
-        )
+        st.__dict__.update(zip(_STATE_FIELDS, (t, *self.truth()), strict=True))
         return st
 
     # ----------------------------------------------------------------------------------------
@@ -521,8 +532,10 @@ class Plant:
 
     def set_gust_ned(self, north_mps: float, east_mps: float, down_mps: float) -> None:
         """Additive gust (m/s, NED, where the air moves TO) via ``atmosphere/gust-*-fps``."""
-        for node, v in zip(self._n_gust, (north_mps, east_mps, down_mps), strict=True):
-            node.set_double_value(v / FT)
+        g = self._gust_setters
+        g[0](north_mps / FT)
+        g[1](east_mps / FT)
+        g[2](down_mps / FT)
 
     def _clear_wind(self) -> None:
         self.set_steady_wind_ned(0.0, 0.0, 0.0)

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -39,6 +39,7 @@ from core.angles import wrap_pi
 from core.constants import RAD_PER_DEG
 
 DEG = RAD_PER_DEG
+_PI = math.pi
 NOISE_BLOCK = 256
 """Samples of noise drawn per call to the generator (speed: one numpy call per 256 samples)."""
 
@@ -256,6 +257,19 @@ class AirspeedMeasurement:
     airspeed_mps: float
 
 
+_FIELDS: dict[type, tuple[str, ...]] = {
+    cls: tuple(f.name for f in fields(cls))
+    for cls in (AhrsMeasurement, GpsMeasurement, BaroMeasurement, AirspeedMeasurement)
+}
+"""Field names of each measurement, in order: the layout of the tuples ``measure`` returns."""
+
+
+def measurement_fields(cls: type) -> tuple[str, ...]:
+    """The field names of a measurement record, in the order of the values ``measure``
+    returns for it."""
+    return _FIELDS[cls]
+
+
 # --------------------------------------------------------------------------------------------
 # Sensors
 # --------------------------------------------------------------------------------------------
@@ -263,13 +277,13 @@ class AirspeedMeasurement:
 _new = object.__new__
 
 
-def _make(cls: type, **fields: float) -> Any:
-    """Build a frozen measurement without the frozen-dataclass ``__init__`` (which sets each field
-    through ``object.__setattr__``: 2.2 us for an AhrsMeasurement against 0.9 us here). The result
-    is an ordinary instance of ``cls``: equal to ``cls(**fields)`` and still frozen
-    (tests/test_sensors.py checks both)."""
+def _make_record(cls: type, values: tuple[float, ...]) -> Any:
+    """Build a frozen measurement from its field values, in field order, without the
+    frozen-dataclass ``__init__`` (which sets each field through ``object.__setattr__``: 2.2 us
+    for an AhrsMeasurement against 0.9 us here). The result is an ordinary instance of ``cls``:
+    equal to ``cls(*values)`` and still frozen (tests/test_sensors.py checks both)."""
     m = _new(cls)
-    m.__dict__.update(fields)
+    m.__dict__.update(zip(_FIELDS[cls], values, strict=True))
     return m
 
 
@@ -295,15 +309,29 @@ class _Sensor:
         self._offset = np.asarray(offset, dtype=float)
         self._noise_scale = np.asarray(scale, dtype=float)
 
+    def _new_block(self) -> list[list[float]]:
+        """Draw the next NOISE_BLOCK error rows (Python floats) and make them current."""
+        z = self._rng.standard_normal((NOISE_BLOCK, self._noise_scale.size))
+        self._block = (self._offset + self._noise_scale * z).tolist()
+        self._row = 0
+        return self._block
+
     def _next_row(self) -> list[float]:
         """The next error row (Python floats); a new block is drawn when one is used up."""
         i = self._row
         if i >= len(self._block):
-            z = self._rng.standard_normal((NOISE_BLOCK, self._noise_scale.size))
-            self._block = (self._offset + self._noise_scale * z).tolist()
+            self._new_block()
             i = 0
         self._row = i + 1
         return self._block[i]
+
+    def consume(self) -> None:
+        """Take this sensor's next error row without measuring: what a sample costs the random
+        stream. The loop calls it for a sample that a later sample overwrites before anyone
+        reads it (the numbers drawn are the same as with a full ``sample``)."""
+        if self._row >= len(self._block):
+            self._new_block()
+        self._row += 1
 
     def is_tick(self, step: int) -> bool:
         """True on this sensor's ticks (``step % period_steps == 0``)."""
@@ -358,21 +386,64 @@ class Ahrs(_Sensor):
         """Measurement at ``step`` from ``truth`` (a PlantState)."""
         if step % self.period_steps or step < 0:
             self._check_tick(step)
-        e = self._next_row()
-        self.last = _make(
+        self.last = _make_record(
             AhrsMeasurement,
-            t_s=step / self.physics_hz,
-            phi_rad=wrap_pi(truth.phi_rad + e[0]),
-            theta_rad=truth.theta_rad + e[1],
-            psi_rad=wrap_pi(truth.psi_rad + e[2]),
-            p_radps=truth.p_radps + e[3],
-            q_radps=truth.q_radps + e[4],
-            r_radps=truth.r_radps + e[5],
-            vn_mps=truth.vn_mps + e[6],
-            ve_mps=truth.ve_mps + e[7],
-            vd_mps=truth.vd_mps + e[8],
+            self.measure(
+                step,
+                truth.phi_rad,
+                truth.theta_rad,
+                truth.psi_rad,
+                truth.p_radps,
+                truth.q_radps,
+                truth.r_radps,
+                truth.vn_mps,
+                truth.ve_mps,
+                truth.vd_mps,
+            ),
         )
         return self.last
+
+    def measure(
+        self,
+        step: int,
+        phi: float,
+        theta: float,
+        psi: float,
+        p: float,
+        q: float,
+        r: float,
+        vn: float,
+        ve: float,
+        vd: float,
+    ) -> tuple[float, ...]:
+        """The measurement's values (fields of :class:`AhrsMeasurement`, in order) from the
+        true values: the loop's fast path (no tick check, no record). :meth:`sample` is this
+        plus the record."""
+        i = self._row
+        block = self._block
+        if i >= len(block):
+            block = self._new_block()
+            i = 0
+        self._row = i + 1
+        e0, e1, e2, e3, e4, e5, e6, e7, e8 = block[i]
+        phi += e0
+        if not -_PI < phi <= _PI:
+            phi = wrap_pi(phi)
+        psi += e2
+        if not -_PI < psi <= _PI:
+            psi = wrap_pi(psi)
+        return (
+            step / self.physics_hz,
+            phi,
+            theta + e1,
+            psi,
+            p + e3,
+            q + e4,
+            r + e5,
+            vn + e6,
+            ve + e7,
+            vd + e8,
+        )
 
 
 class Gps(_Sensor):
@@ -450,9 +521,28 @@ class Gps(_Sensor):
             (step, truth.north_m, truth.east_m, truth.altitude_m, truth.vn_mps, truth.ve_mps)
         )
 
-    def _delayed(self, step: int, truth: Any) -> tuple[float, float, float, float, float]:
+    def push_values(
+        self, step: int, north: float, east: float, altitude: float, vn: float, ve: float
+    ) -> None:
+        """:meth:`push` without checks, from the values (the loop's fast path). The loop pushes
+        only the steps that a later fix uses (:meth:`used_push_step`); a fix picks the newest
+        pushed step at or before ``step - lag_steps``, so it reads the same truth as when every
+        push tick is pushed."""
+        self._buf.append((step, north, east, altitude, vn, ve))
+
+    def used_push_step(self, fix_step: int) -> int:
+        """The push step whose truth the fix at ``fix_step`` reports: the newest push tick at
+        or before ``fix_step - lag_steps`` (the first push, step 0, early in a run)."""
+        target = fix_step - self.lag_steps
+        if target <= 0:
+            return 0
+        return target - target % self.push_period_steps
+
+    def _delayed(
+        self, step: int, north: float, east: float, altitude: float, vn: float, ve: float
+    ) -> tuple[float, float, float, float, float]:
         if self.lag_steps == 0 or not self._buf:
-            return (truth.north_m, truth.east_m, truth.altitude_m, truth.vn_mps, truth.ve_mps)
+            return (north, east, altitude, vn, ve)
         target = step - self.lag_steps
         chosen = self._buf[0]
         for entry in self._buf:
@@ -466,7 +556,20 @@ class Gps(_Sensor):
         """Measurement output at ``step`` (valid at ``step - lag_steps``)."""
         if step % self.period_steps or step < 0:
             self._check_tick(step)
-        n, e, h, vn, ve = self._delayed(step, truth)
+        self.last = _make_record(
+            GpsMeasurement,
+            self.measure(
+                step, truth.north_m, truth.east_m, truth.altitude_m, truth.vn_mps, truth.ve_mps
+            ),
+        )
+        return self.last
+
+    def measure(
+        self, step: int, north: float, east: float, altitude: float, vn: float, ve: float
+    ) -> tuple[float, ...]:
+        """The measurement's values (fields of :class:`GpsMeasurement`, in order); the true
+        values at ``step`` are used only without latency or before anything was pushed."""
+        n, e, h, vn, ve = self._delayed(step, north, east, altitude, vn, ve)
         w = self._next_row()
         a = self._a
         d = self.drift
@@ -475,18 +578,24 @@ class Gps(_Sensor):
         noise = w[3:]
         vn_m = vn + noise[3]
         ve_m = ve + noise[4]
-        self.last = _make(
-            GpsMeasurement,
-            t_s=step / self.physics_hz,
-            north_m=n + d[0] + noise[0],
-            east_m=e + d[1] + noise[1],
-            altitude_m=h + d[2] + noise[2],
-            vn_mps=vn_m,
-            ve_mps=ve_m,
-            ground_speed_mps=math.hypot(vn_m, ve_m),
-            course_rad=wrap_pi(math.atan2(ve_m, vn_m)),
+        return (
+            step / self.physics_hz,
+            n + d[0] + noise[0],
+            e + d[1] + noise[1],
+            h + d[2] + noise[2],
+            vn_m,
+            ve_m,
+            math.hypot(vn_m, ve_m),
+            wrap_pi(math.atan2(ve_m, vn_m)),
         )
-        return self.last
+
+    def consume(self) -> None:
+        """A fix that a later fix overwrites before anyone reads it: its error row is taken
+        and the drift advanced as in :meth:`sample` (no truth needed)."""
+        w = self._next_row()
+        a = self._a
+        d = self.drift
+        self.drift = [a * d[0] + w[0], a * d[1] + w[1], a * d[2] + w[2]]
 
 
 class Baro(_Sensor):
@@ -509,14 +618,22 @@ class Baro(_Sensor):
         """Altitude above home = truth.altitude_m + bias + noise; climb = -truth.vd_mps + noise."""
         if step % self.period_steps or step < 0:
             self._check_tick(step)
-        w = self._next_row()
-        self.last = _make(
-            BaroMeasurement,
-            t_s=step / self.physics_hz,
-            altitude_m=truth.altitude_m + w[0],
-            climb_mps=-truth.vd_mps + w[1],
+        self.last = _make_record(
+            BaroMeasurement, self.measure(step, truth.altitude_m, truth.vd_mps)
         )
         return self.last
+
+    def measure(self, step: int, altitude: float, vd: float) -> tuple[float, float, float]:
+        """The measurement's values (t_s, altitude_m, climb_mps) from the true altitude above
+        home and down velocity (the loop's fast path)."""
+        i = self._row
+        block = self._block
+        if i >= len(block):
+            block = self._new_block()
+            i = 0
+        self._row = i + 1
+        w0, w1 = block[i]
+        return (step / self.physics_hz, altitude + w0, -vd + w1)
 
 
 class Airspeed(_Sensor):
@@ -542,11 +659,18 @@ class Airspeed(_Sensor):
         """airspeed = max(0, truth.airspeed_mps + bias + noise)."""
         if step % self.period_steps or step < 0:
             self._check_tick(step)
-        value = truth.airspeed_mps + self._next_row()[0]
-        self.last = _make(
-            AirspeedMeasurement, t_s=step / self.physics_hz, airspeed_mps=max(0.0, value)
-        )
+        self.last = _make_record(AirspeedMeasurement, self.measure(step, truth.airspeed_mps))
         return self.last
+
+    def measure(self, step: int, airspeed: float) -> tuple[float, float]:
+        """The measurement's values (t_s, airspeed_mps) from the true airspeed (fast path)."""
+        i = self._row
+        block = self._block
+        if i >= len(block):
+            block = self._new_block()
+            i = 0
+        self._row = i + 1
+        return (step / self.physics_hz, max(0.0, airspeed + block[i][0]))
 
 
 class SensorSuite:

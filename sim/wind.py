@@ -37,6 +37,9 @@ import numpy as np
 
 from core.constants import FT_M
 
+_exp = math.exp
+_sqrt = math.sqrt
+
 TURBULENCE_MODELS = ("none", "dryden", "milspec", "tustin")
 JSBSIM_TURBULENCE = ("milspec", "tustin")
 FT = FT_M
@@ -171,30 +174,47 @@ class DrydenTurbulence:
 
     def __init__(self, w20_mps: float, rng: np.random.Generator) -> None:
         self.w20_mps = float(w20_mps)
+        self._sig_w = 0.1 * self.w20_mps  # sigma_w of dryden_sigma_scale
         self._rng = rng
-        self._block = np.empty((0, 3))
+        self._block: list[list[float]] = []
         self._i = 0
         self.state = [0.0, 0.0, 0.0]
+        self._dir = math.nan  # cos and sin of the last wind direction, cached
+        self._cs = (math.nan, math.nan)
 
     def step(
         self, dt_s: float, height_m: float, airspeed_mps: float, wind_dir_to_rad: float
     ) -> tuple[float, float, float]:
         """Advance by ``dt_s`` and return the turbulence vector (north, east, down) in m/s."""
-        if self._i >= len(self._block):
-            self._block = self._rng.standard_normal((self.BLOCK, 3))
-            self._i = 0
-        n = self._block[self._i]
-        self._i += 1
-        sig_u, sig_w, l_u, l_w = dryden_sigma_scale(height_m, self.w20_mps)
+        i = self._i
+        if i >= len(self._block):
+            # Python floats (the same doubles as the numpy block; arithmetic on them is the
+            # same IEEE arithmetic, about 5 times faster than on numpy scalars)
+            self._block = self._rng.standard_normal((self.BLOCK, 3)).tolist()
+            i = 0
+        n0, n1, n2 = self._block[i]
+        self._i = i + 1
+        # dryden_sigma_scale(height_m, w20), inline
+        h = min(max(height_m / FT, 10.0), 1000.0)
+        f = 0.177 + 0.000823 * h
+        sig_w = self._sig_w
+        sig_u = sig_w / f**0.4
+        l_u = h / f**1.2 * FT
+        l_w = h * FT
         v = max(airspeed_mps, 1.0)
-        x = self.state
-        for j, (sig, tau) in enumerate(
-            ((sig_u, l_u / v), (sig_u, l_u / (2 * v)), (sig_w, l_w / (2 * v)))
-        ):
-            a = math.exp(-dt_s / tau)
-            x[j] = a * x[j] + sig * math.sqrt(1.0 - a * a) * n[j]
-        c, s = math.cos(wind_dir_to_rad), math.sin(wind_dir_to_rad)
-        return (c * x[0] - s * x[1], s * x[0] + c * x[1], x[2])
+        x0, x1, x2 = self.state
+        a = _exp(-dt_s / (l_u / v))  # u: time constant L_u / V
+        x0 = a * x0 + sig_u * _sqrt(1.0 - a * a) * n0
+        a = _exp(-dt_s / (l_u / (2 * v)))  # v: L_u / (2 V)
+        x1 = a * x1 + sig_u * _sqrt(1.0 - a * a) * n1
+        a = _exp(-dt_s / (l_w / (2 * v)))  # w: L_w / (2 V)
+        x2 = a * x2 + sig_w * _sqrt(1.0 - a * a) * n2
+        self.state = [x0, x1, x2]
+        if wind_dir_to_rad != self._dir:
+            self._dir = wind_dir_to_rad
+            self._cs = (math.cos(wind_dir_to_rad), math.sin(wind_dir_to_rad))
+        c, s = self._cs
+        return (c * x0 - s * x1, s * x0 + c * x1, x2)
 
 
 class WindField:
@@ -232,6 +252,11 @@ class WindField:
             self.dryden = DrydenTurbulence(w20, rng)
         # Mean wind direction (TO) for the Dryden axes; north if there is no mean wind.
         self._dir_to = math.atan2(*reversed(from_to_ned(1.0, params.from_rad)))
+        # mean_wind_ned's terms, precomputed (the same numbers: -V cos(from), -V sin(from))
+        self._speed = params.speed_mps
+        self._shear = params.shear
+        self._cos_from, self._sin_from = math.cos(params.from_rad), math.sin(params.from_rad)
+        self._mean0 = mean_wind_ned(params, 0.0) if params.shear is None else None
         self._last_mean: tuple[float, float, float] | None = None
         self._last_gust: tuple[float, float, float] | None = None
         self.last_set: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -261,7 +286,14 @@ class WindField:
         ``altitude_m`` above home; return their sum (TO, NED, m/s). ``airspeed_mps`` and
         ``dt_s`` (the update interval) drive the Dryden filters. Vectors equal to the last
         ones set are not re-sent."""
-        mean = mean_wind_ned(self.params, altitude_m)
+        if self._shear is None:
+            mean = self._mean0
+        else:  # mean_wind_ned(params, altitude_m), with cos/sin of the direction cached
+            v = self._speed + self._shear.gradient_mps_per_m * (
+                altitude_m - self._shear.reference_altitude_m
+            )
+            v = max(0.0, v)
+            mean = (-v * self._cos_from, -v * self._sin_from, 0.0)
         if mean != self._last_mean:
             plant.set_steady_wind_ned(*mean)
             self._last_mean = mean

@@ -88,7 +88,7 @@ def test_non_finite_input_raises(name, field, bad):
     law = make_law(name)
     good = GuidanceInput(10.0, 0.1, 0.05, 33.0, 0.0, 0.0, 0.02)
     with pytest.raises(ValueError, match=field):
-        law.command(dataclasses.replace(good, **{field: bad}))
+        law.command(good._replace(**{field: bad}))
 
 
 @pytest.mark.parametrize("name", LAWS)
