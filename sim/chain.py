@@ -99,9 +99,12 @@ class Schedule:
         p_pitot: int,
         gps_lag_steps: int,
         used_push_step: Any,
+        lean: bool = True,
     ) -> Schedule:
         """Build the pattern. ``used_push_step(fix_step)`` is the GPS's map from a fix to the
-        push step it reports (:meth:`sim.sensors.Gps.used_push_step`)."""
+        push step it reports (:meth:`sim.sensors.Gps.used_push_step`). ``lean=False`` gives
+        the plain schedule (every tick measured from the truth of its step, every AHRS tick
+        pushed into the GPS history), which must give the same log (tests/test_schedule.py)."""
         period = math.lcm(n_ctrl, p_guid, p_ahrs, p_gps, p_baro, p_pitot)
         lagged = gps_lag_steps > 0
         # Push steps a fix uses, as residues of the pattern period. For every fix whose target
@@ -122,8 +125,8 @@ class Schedule:
             for j in range(1, n_ctrl):
                 x = start + j
 
-                a, g, b, s = (_mode(x, p, nxt) for p in (p_ahrs, p_gps, p_baro, p_pitot))
-                push = lagged and _ticks(x, p_ahrs) and (x % period) in needed
+                a, g, b, s = (_mode(x, p, nxt, lean) for p in (p_ahrs, p_gps, p_baro, p_pitot))
+                push = lagged and _ticks(x, p_ahrs) and (not lean or (x % period) in needed)
                 if not (a or g or b or s or push):
                     continue
                 # truth is needed by a read sample (the GPS only without latency) or a push
@@ -135,7 +138,9 @@ class Schedule:
             phases.append(
                 Phase(
                     ahrs=_ticks(start, p_ahrs),
-                    push=lagged and _ticks(start, p_ahrs) and (start % period) in needed,
+                    push=lagged
+                    and _ticks(start, p_ahrs)
+                    and (not lean or (start % period) in needed),
                     gps=_ticks(start, p_gps),
                     baro=_ticks(start, p_baro),
                     pitot=_ticks(start, p_pitot),
@@ -152,12 +157,12 @@ def _ticks(x: int, p: int) -> bool:
     return x % p == 0
 
 
-def _mode(x: int, p: int, next_loop_step: int) -> int:
+def _mode(x: int, p: int, next_loop_step: int, lean: bool = True) -> int:
     """0 without a tick at ``x``; a tick is read (MEASURE) when the sensor does not tick again
     at or before the next loop step, else it is overwritten unread (CONSUME)."""
     if x % p:
         return 0
-    return MEASURE if x + p > next_loop_step else CONSUME
+    return MEASURE if (x + p > next_loop_step or not lean) else CONSUME
 
 
 class Chain:
@@ -194,9 +199,13 @@ class Chain:
         self.airspeed_hold = AirspeedHold(scenario.airspeed_params(trim))
         self.yaw_damper = YawDamper(scenario.yaw_damper_params(trim))
         self.altitude_ref_m, self.airspeed_ref_mps = scenario.references()
+        self.schedule = self.make_schedule()
+
+    def make_schedule(self, lean: bool = True) -> Schedule:
+        """The chain's :class:`Schedule` (``lean=False``: the plain one, for tests)."""
         gps = self.sensors.gps
         periods = self.sensors.tick_periods
-        self.schedule = Schedule.from_periods(
+        return Schedule.from_periods(
             self.n_ctrl,
             self.p_guid,
             periods["ahrs"],
@@ -205,6 +214,7 @@ class Chain:
             periods["airspeed"],
             gps.lag_steps,
             gps.used_push_step,
+            lean=lean,
         )
 
     def reset(self, seed: int) -> None:

@@ -7,12 +7,13 @@ servo of Appendix A (eq. A.1) on every channel and a DLE-55 power curve. This mo
 * loads it from the project tree (never from the jsbsim wheel's bundled aircraft) with the
   physics rate set before loading, JSBSim's banner and console output silenced;
 * sets initial conditions relative to a home point (north/east/altitude, airspeed, course);
-* trims straight, wings-level flight with its own Newton solver on JSBSim's accelerations
-  (integration frozen, servos and propeller settled), because JSBSim's trim cannot see
-  through the servo dead zone and uses a 0.5 s propeller steady-state step (see
-  ``aircraft/yak54/README.md``);
-* steps the model, reads the truth state in SI and writes commands and wind through property
-  nodes looked up once.
+* trims straight, wings-level flight in ``reset`` with the Newton solver of :mod:`sim.trim`
+  (JSBSim's accelerations, integration frozen, servos and propeller settled: JSBSim's own trim
+  cannot see through the servo dead zone, see ``aircraft/yak54/README.md``); the figures
+  measured at trim are in :mod:`sim.measure`;
+* steps the model, reads the truth state in SI (:meth:`Plant.truth`, one read per loop step;
+  :meth:`Plant.state` as a frozen record) and writes commands and wind through property nodes
+  looked up once.
 
 Units: SI and radians everywhere; degrees only in the initial-condition latitude/longitude
 fields (``*_deg``). Wind vectors point where the air moves TO (JSBSim's convention).
@@ -31,10 +32,12 @@ import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass, fields
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from core.constants import FT_M, G0_MPS2, KT_MPS, LBF_N, RAD_PER_DEG, SLUG_FT2_KGM2
+
+if TYPE_CHECKING:
+    from sim.trim import TrimResult
 
 FT = FT_M
 DEG = RAD_PER_DEG
@@ -51,8 +54,6 @@ SERVO_TRAVEL_RAD = 50.0 * DEG
 """Servo travel (Appendix A, Table A.2)."""
 THROTTLE_SERVO_SPAN_RAD = 100.0 * DEG
 """Throttle 0..1 maps onto the servo's -50..+50 deg."""
-TRIM_MAX_ITERATIONS = 30
-"""Newton iterations of the trim (it converges in 5-6)."""
 
 # WGS-84, for the flat-earth north/east offsets from home.
 _WGS84_A = 6378137.0
@@ -99,30 +100,6 @@ class InitialConditions:
     airspeed_mps: float = 33.0
     course_rad: float = 0.0
     """Initial heading = course (no wind during trim), rad from north."""
-
-
-@dataclass(frozen=True)
-class TrimResult:
-    """Straight, wings-level trim. Surface fields are COMMANDS (rad) that hold the trim.
-
-    The surface positions differ from these commands by the servo dead zone (0.1 deg toward
-    zero); ``set_controls(aileron_rad, elevator_rad, rudder_rad, throttle)`` with these values
-    continues the trimmed flight.
-    """
-
-    airspeed_mps: float
-    alpha_rad: float
-    theta_rad: float
-    elevator_rad: float
-    aileron_rad: float
-    rudder_rad: float
-    throttle: float
-    rpm: float
-    phi_rad: float = 0.0
-    """Bank of the trim: the side force Cy0 (section 4.4) is balanced by gravity, beta = 0."""
-    iterations: int = 0
-    residual: float = 0.0
-    """Largest |acceleration| left at the solution (m/s^2 or rad/s^2)."""
 
 
 @dataclass(frozen=True)
@@ -565,9 +542,57 @@ class Plant:
         """
         self._freeze(frozen)
 
-    def settle(self) -> None:
+    def settle(self, max_frames: int = 4000, chunk: int = 40) -> None:
         """With integration frozen: run frames until the servos and the rpm are steady."""
-        self._settle()
+        self._settle(max_frames, chunk)
+
+    def set_initial_state(
+        self,
+        ic: InitialConditions,
+        alpha_rad: float,
+        phi_rad: float,
+        p_radps: float = 0.0,
+        psi_offset_rad: float = 0.0,
+    ) -> None:
+        """JSBSim's initial conditions (``run_ic``) from ``ic`` with the given angle of attack,
+        bank and roll rate (beta = 0, gamma = 0, q = r = 0); the heading is the course minus
+        ``psi_offset_rad``. Servo and engine states are kept (the trim settles them)."""
+        self._set_ic(ic, alpha_rad, phi_rad, p_radps, psi_offset_rad)
+
+    def set_commands(
+        self, aileron_rad: float, elevator_rad: float, rudder_rad: float, throttle: float
+    ) -> None:
+        """Servo commands as :meth:`set_controls`, the throttle NOT clipped to 0..1 (the trim's
+        Newton iterate may leave that range before its range check)."""
+        s = self._cmd_setters
+        s[0](aileron_rad)
+        s[1](elevator_rad)
+        s[2](rudder_rad)
+        s[3](throttle)
+
+    def accelerations(self) -> list[float]:
+        """JSBSim's body accelerations now: udot, vdot, wdot (m/s^2), pdot, qdot, rdot (rad/s^2)."""
+        a = [nd.get_double_value() for nd in self._n_acc]
+        return [a[0] * FT, a[1] * FT, a[2] * FT, a[3], a[4], a[5]]
+
+    @property
+    def rpm(self) -> float:
+        """Propeller speed now (rev/min)."""
+        return self._n_rpm.get_double_value()
+
+    @property
+    def psi_offset_rad(self) -> float:
+        """Heading minus course of the last trim (rad): the heading is turned so that the
+        COURSE is the initial course."""
+        return self._psi_offset_rad
+
+    @psi_offset_rad.setter
+    def psi_offset_rad(self, value: float) -> None:
+        self._psi_offset_rad = value
+
+    def start_clock(self) -> None:
+        """Time zero of the run is now (``sim_time_s`` and ``state().t_s`` count from here)."""
+        self._t0_s = self._n_time.get_double_value()
 
     def _set_ic(
         self,
@@ -620,25 +645,6 @@ class Plant:
                 return
             last = rpm
 
-    def _positions_to_commands(self, x: np.ndarray) -> tuple[float, float, float, float]:
-        """Trim unknowns (surface/throttle POSITIONS) -> servo commands through the dead zone."""
-        _, _, thr, de, da, dr = x
-        thr_angle = (thr - 0.5) * THROTTLE_SERVO_SPAN_RAD
-        thr_cmd = 0.5 + dead_zone_inverse(thr_angle) / THROTTLE_SERVO_SPAN_RAD
-        return dead_zone_inverse(da), dead_zone_inverse(de), dead_zone_inverse(dr), thr_cmd
-
-    def _residual(self, ic: InitialConditions, x: np.ndarray) -> np.ndarray:
-        self._set_ic(ic, x[0], x[1])
-        da, de, dr, thr = self._positions_to_commands(x)
-        s = self._cmd_setters
-        s[0](da)
-        s[1](de)
-        s[2](dr)
-        s[3](thr)  # unclipped on purpose: the Newton iterate may leave 0..1 before the check
-        self._settle()
-        a = [nd.get_double_value() for nd in self._n_acc]
-        return np.array([a[0] * FT, a[1] * FT, a[2] * FT, a[3], a[4], a[5]])
-
     def reset(self, ic: InitialConditions | None = None, trim: bool = True) -> TrimResult:
         """Set the initial conditions, start the engine and trim straight, wings-level flight.
 
@@ -677,6 +683,8 @@ class Plant:
             self._freeze(False)
             self._set_ic(ic, 0.0, 0.0)  # the settle frames moved the longitude (earth turns)
             self._t0_s = self._n_time.get_double_value()
+            from sim.trim import TrimResult
+
             res = TrimResult(v, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, self._n_rpm.get_double_value())
             self.last_trim = res
             return res
@@ -685,197 +693,11 @@ class Plant:
                 f"airspeed {v:.2f} m/s is below the 1-g stall speed {self.stall_speed_mps:.2f} m/s "
                 f"at {h_msl:.0f} m MSL (CL_max {CL_MAX}): no level trim exists"
             )
-        res = self._trim(ic)
+        from sim.trim import trim_level  # the solver lives beside the plant, not in it
+
+        res = trim_level(self, ic)
         self.last_trim = res
         return res
-
-    def _trim(self, ic: InitialConditions) -> TrimResult:
-        v = ic.airspeed_mps
-        rho = isa_density(ic.home_alt_msl_m + ic.altitude_m)
-        qs = 0.5 * rho * v * v * self.wing_area_m2
-        cl = self.mass_kg * G0_MPS2 / qs
-        x = np.array([cl / 4.6, 0.0, 0.5, -0.5 * cl / 4.6, 0.0, 0.0])
-        steps = np.array([1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4])
-        self._freeze(True)
-        try:
-            r = self._residual(ic, x)
-            it = 0
-            for it in range(1, TRIM_MAX_ITERATIONS + 1):
-                jac = np.empty((6, 6))
-                for j in range(6):
-                    xp = x.copy()
-                    xp[j] += steps[j]
-                    jac[:, j] = (self._residual(ic, xp) - r) / steps[j]
-                names = ("alpha", "bank", "throttle", "elevator", "aileron", "rudder")
-                dead = [names[j] for j in range(6) if not np.any(np.abs(jac[:, j]) > 1e-4)]
-                if dead:
-                    raise TrimFailure(
-                        f"trim at {v:.2f} m/s failed: {', '.join(dead)} has no effect on the "
-                        "accelerations (dead control: check the model's coefficients, servo and "
-                        "engine)"
-                    )
-                try:
-                    dx = np.linalg.solve(jac, -r)
-                except np.linalg.LinAlgError as exc:
-                    raise TrimFailure(
-                        f"trim at {v:.2f} m/s: singular Jacobian at iteration {it} ({exc}); "
-                        "a control has no effect (is the engine producing power?)"
-                    ) from exc
-                # damp large steps in alpha/phi
-                scale = min(1.0, 2.0 * DEG / max(abs(dx[0]), 0.25 * abs(dx[1]), 1e-12))
-                x = x + scale * dx
-                self._check_range(ic, x)
-                r = self._residual(ic, x)
-                if np.max(np.abs(r)) < 1e-7:
-                    break
-            else:
-                axes = (
-                    ("udot", "m/s^2", "thrust does not balance drag (throttle)"),
-                    ("vdot", "m/s^2", "side force not balanced (bank)"),
-                    ("wdot", "m/s^2", "lift does not balance weight (alpha)"),
-                    ("pdot", "rad/s^2", "rolling moment not balanced (aileron)"),
-                    ("qdot", "rad/s^2", "pitching moment not balanced (elevator)"),
-                    ("rdot", "rad/s^2", "yawing moment not balanced (rudder)"),
-                )
-                j = int(np.argmax(np.abs(r)))
-                name, unit, why = axes[j]
-                raise TrimFailure(
-                    f"trim at {v:.2f} m/s did not converge in {TRIM_MAX_ITERATIONS} Newton "
-                    f"iterations: {why}, "
-                    f"{name} = {r[j]:.3g} {unit} left (all: udot, vdot, wdot, pdot, qdot, rdot = "
-                    f"{np.array2string(r, precision=3)})"
-                )
-            self._check_range(ic, x, final=True)
-            # final state: servos and rpm settled at the solution with integration frozen, then
-            # the IC again (frozen translational integration holds the ECI position while the
-            # earth turns, so the settle frames move the longitude)
-            self._residual(ic, x)
-            self._set_ic(ic, x[0], x[1])
-            # banked with alpha > 0, the ground track differs from the heading by about
-            # alpha sin(phi): turn the heading so that the COURSE is ic.course_rad
-            st = self.state()
-            offset = math.remainder(st.course_rad - st.psi_rad, 2.0 * math.pi)
-            self._psi_offset_rad = offset
-            self._set_ic(ic, x[0], x[1], psi_offset_rad=offset)
-        finally:
-            self._freeze(False)
-        self._t0_s = self._n_time.get_double_value()
-        da, de, dr, thr = self._positions_to_commands(x)
-        return TrimResult(
-            airspeed_mps=v,
-            alpha_rad=float(x[0]),
-            theta_rad=self._fdm["attitude/theta-rad"],
-            elevator_rad=float(de),
-            aileron_rad=float(da),
-            rudder_rad=float(dr),
-            throttle=float(thr),
-            rpm=self._n_rpm.get_double_value(),
-            phi_rad=float(x[1]),
-            iterations=it,
-            residual=float(np.max(np.abs(r))),
-        )
-
-    def _check_range(self, ic: InitialConditions, x: np.ndarray, final: bool = False) -> None:
-        v = ic.airspeed_mps
-        alpha, phi, thr = x[0], x[1], x[2]
-        if not np.all(np.isfinite(x)):
-            raise TrimFailure(f"trim at {v:.2f} m/s diverged (non-finite iterate {x})")
-        if alpha > self.alpha_stall_rad:
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: level flight needs alpha {alpha / DEG:.1f} deg, above the "
-                f"stall angle {self.alpha_stall_rad / DEG:.1f} deg (too slow to trim)"
-            )
-        if thr > 1.0 + (0.0 if final else 0.5):
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: level flight needs throttle {thr:.2f} > 1 (faster than "
-                "the maximum level speed)"
-            )
-        if thr < 0.0 - (0.0 if final else 0.5):
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: level flight needs throttle {thr:.2f} < 0 (the engine's "
-                "idle power is more than the drag: too slow for this power curve)"
-            )
-        lim = SERVO_TRAVEL_RAD - SERVO_DEAD_ZONE_RAD
-        if final and max(abs(x[3]), abs(x[4]), abs(x[5])) > lim:
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: trim needs a surface beyond the servo travel "
-                f"(elevator {x[3] / DEG:.1f}, aileron {x[4] / DEG:.1f}, "
-                f"rudder {x[5] / DEG:.1f} deg)"
-            )
-        if abs(phi) > 30.0 * DEG:
-            raise TrimFailure(f"trim at {v:.2f} m/s diverged in bank ({phi / DEG:.1f} deg)")
-
-    # ----------------------------------------------------------------------------------------
-    # measurements on the model (integration frozen)
-
-    def measure_roll_control_power(
-        self, airspeed_mps: float, delta_rad: float = 1.0 * DEG, ic: InitialConditions | None = None
-    ) -> float:
-        """b(t,x) = d(pdot)/d(delta_a) (rad/s^2 per rad, eqs. B.14, B.29) measured on the model.
-
-        Trims at ``airspeed_mps``, freezes the integration, moves the aileron POSITION by
-        +-``delta_rad`` about trim and takes the central difference of JSBSim's pdot.
-        """
-        base = ic if ic is not None else InitialConditions()
-        ic2 = InitialConditions(**{**base.__dict__, "airspeed_mps": airspeed_mps})
-        self.reset(ic2)
-        tr = self.last_trim
-        assert tr is not None
-        x_da = dead_zone(tr.aileron_rad)
-        pd = []
-        self._freeze(True)
-        try:
-            for sgn in (+1.0, -1.0):
-                self._n_cmd[0].set_double_value(dead_zone_inverse(x_da + sgn * delta_rad))
-                self._settle()
-                pd.append(self._n_acc[3].get_double_value())
-            self._n_cmd[0].set_double_value(tr.aileron_rad)
-            self._settle()
-        finally:
-            self._freeze(False)
-        self._t0_s = self._n_time.get_double_value()
-        return (pd[0] - pd[1]) / (2.0 * delta_rad)
-
-    def measure_climb_rate(
-        self, airspeed_mps: float, throttle: float = 1.0, ic: InitialConditions | None = None
-    ) -> float:
-        """Excess-power climb rate (m/s) at ``airspeed_mps``: (T - D) V / W = d(udot) V / g.
-
-        Trims level, freezes the integration, sets ``throttle`` (rpm settled) and takes the change
-        of the body x acceleration.
-        """
-        base = ic if ic is not None else InitialConditions()
-        tr = self.reset(InitialConditions(**{**base.__dict__, "airspeed_mps": airspeed_mps}))
-        self._freeze(True)
-        try:
-            u0 = self._n_acc[0].get_double_value() * FT
-            self.set_controls(tr.aileron_rad, tr.elevator_rad, tr.rudder_rad, throttle)
-            self._settle()
-            u1 = self._n_acc[0].get_double_value() * FT
-        finally:
-            self._freeze(False)
-        return (u1 - u0) * airspeed_mps / G0_MPS2
-
-    def measure_roll_damping(
-        self, airspeed_mps: float, dp_radps: float = 0.05, ic: InitialConditions | None = None
-    ) -> float:
-        """L_p = d(pdot)/dp (1/s) at trim, integration frozen; roll subsidence tau = -1/L_p."""
-        base = ic if ic is not None else InitialConditions()
-        ic2 = InitialConditions(**{**base.__dict__, "airspeed_mps": airspeed_mps})
-        tr = self.reset(ic2)
-        pd = []
-        self._freeze(True)
-        try:
-            for sgn in (+1.0, -1.0):
-                self._set_ic(ic2, tr.alpha_rad, tr.phi_rad, sgn * dp_radps, self._psi_offset_rad)
-                self._settle()
-                pd.append(self._n_acc[3].get_double_value())
-            self._set_ic(ic2, tr.alpha_rad, tr.phi_rad, 0.0, self._psi_offset_rad)
-            self._settle()
-        finally:
-            self._freeze(False)
-        self._t0_s = self._n_time.get_double_value()
-        return (pd[0] - pd[1]) / (2.0 * dp_radps)
 
 
 def dead_zone(cmd: float, half_width: float = SERVO_DEAD_ZONE_RAD) -> float:

@@ -417,9 +417,9 @@ def test_fast_state_construction_matches_the_dataclass(plant):
 
 
 def test_trim_non_convergence_says_which_balance_is_missing(monkeypatch):
-    import sim.plant as sp
+    import sim.trim
 
-    monkeypatch.setattr(sp, "TRIM_MAX_ITERATIONS", 1)
+    monkeypatch.setattr(sim.trim, "TRIM_MAX_ITERATIONS", 1)
     with pytest.raises(TrimFailure, match=r"did not converge in 1 Newton iterations: .* left"):
         Plant().reset(InitialConditions())
 

@@ -13,6 +13,7 @@ import math
 import numpy as np
 import pytest
 
+from sim.measure import measure_roll_control_power, measure_roll_damping
 from sim.plant import FT, InitialConditions, Plant
 
 RHO_650 = 1.1504
@@ -41,7 +42,7 @@ def test_density_hand_worked():
 )
 def test_roll_control_power_b(plant, v, thesis, hand):
     """b(t,x) = d(pdot)/d(delta_a) (eqs. B.14, B.29, 5.24) measured on the model."""
-    b = plant.measure_roll_control_power(v)
+    b = measure_roll_control_power(plant, v)
     assert b == pytest.approx(thesis, rel=0.10)  # the issue's bound
     assert b == pytest.approx(hand, rel=0.002)  # the geometry above, exactly
 
@@ -57,7 +58,7 @@ def test_roll_subsidence_time_constant_quasi_static(plant):
 
     At 33 m/s: 1.1504*33*0.8*4*(-0.5858)/(4*0.9572) = -18.59 1/s, tau = 0.0538 s.
     """
-    lp = plant.measure_roll_damping(33.0)
+    lp = measure_roll_damping(plant, 33.0)
     assert lp == pytest.approx(-18.59, rel=0.01)
     assert -1.0 / lp == pytest.approx(0.0538, rel=0.01)
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
+from sim.measure import measure_climb_rate, measure_roll_control_power, measure_roll_damping
 from sim.plant import (
     ALPHA_STALL_RAD,
     CL_MAX,
@@ -69,17 +70,17 @@ def report(plant: Plant | None = None) -> str:
             f"  {t.throttle:5.3f}  {t.rpm:5.0f}"
         )
     for v, ref in ((30.0, 320.76), (37.0, 487.9116)):
-        b = plant.measure_roll_control_power(v)
+        b = measure_roll_control_power(plant, v)
         lines.append(
             f"b(t,x) at {v:.0f} m/s: {b:.2f} rad/s^2/rad "
             f"(thesis {ref}, {100 * (b / ref - 1):+.2f} %)"
         )
     for v in (30.0, 33.0, 37.0):
-        lp = plant.measure_roll_damping(v)
+        lp = measure_roll_damping(plant, v)
         lines.append(f"roll subsidence at {v:.0f} m/s: L_p {lp:.2f} 1/s, tau {-1.0 / lp:.4f} s")
     lines.append(
         f"excess-power climb rate at full throttle, 30 m/s: "
-        f"{plant.measure_climb_rate(30.0):.1f} m/s"
+        f"{measure_climb_rate(plant, 30.0):.1f} m/s"
     )
     lines.append(
         f"1-g stall speed at {h:.0f} m MSL: {plant.stall_speed_at(h):.2f} m/s "

@@ -1,0 +1,200 @@
+"""Trim of the YAK-54 plant: straight, wings-level flight by a Newton solver on JSBSim's own
+accelerations.
+
+Unknowns alpha, phi, throttle, elevator, aileron, rudder (surface and throttle POSITIONS); beta =
+0, gamma = 0, p = q = r = 0; the six body accelerations are zeroed with JSBSim's integration
+frozen, the servos and the propeller settled at each evaluation (JSBSim's own trim cannot see
+through the servo dead zone and uses a 0.5 s propeller steady-state step, see
+``aircraft/yak54/README.md``). The side-force offset Cy0 = -0.013 (section 4.4) makes the
+straight trim slightly banked with zero sideslip. The solution's surface positions are turned
+into servo COMMANDS through the dead zone (Appendix A, +-0.1 deg).
+
+:func:`trim_level` is what ``Plant.reset`` calls; the figures derived from trims (roll control
+power, roll damping, climb rate) are in :mod:`sim.measure`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from core.constants import G0_MPS2
+from sim.plant import (
+    DEG,
+    SERVO_DEAD_ZONE_RAD,
+    SERVO_TRAVEL_RAD,
+    THROTTLE_SERVO_SPAN_RAD,
+    InitialConditions,
+    TrimFailure,
+    TrimRangeError,
+    dead_zone_inverse,
+    isa_density,
+)
+
+if TYPE_CHECKING:
+    from sim.plant import Plant
+
+TRIM_MAX_ITERATIONS = 30
+"""Newton iterations of the trim (it converges in 5-6)."""
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """Straight, wings-level trim. Surface fields are COMMANDS (rad) that hold the trim.
+
+    The surface positions differ from these commands by the servo dead zone (0.1 deg toward
+    zero); ``set_controls(aileron_rad, elevator_rad, rudder_rad, throttle)`` with these values
+    continues the trimmed flight.
+    """
+
+    airspeed_mps: float
+    alpha_rad: float
+    theta_rad: float
+    elevator_rad: float
+    aileron_rad: float
+    rudder_rad: float
+    throttle: float
+    rpm: float
+    phi_rad: float = 0.0
+    """Bank of the trim: the side force Cy0 (section 4.4) is balanced by gravity, beta = 0."""
+    iterations: int = 0
+    residual: float = 0.0
+    """Largest |acceleration| left at the solution (m/s^2 or rad/s^2)."""
+
+
+def positions_to_commands(x: np.ndarray) -> tuple[float, float, float, float]:
+    """Trim unknowns (surface/throttle POSITIONS) -> servo commands through the dead zone."""
+    _, _, thr, de, da, dr = x
+    thr_angle = (thr - 0.5) * THROTTLE_SERVO_SPAN_RAD
+    thr_cmd = 0.5 + dead_zone_inverse(thr_angle) / THROTTLE_SERVO_SPAN_RAD
+    return dead_zone_inverse(da), dead_zone_inverse(de), dead_zone_inverse(dr), thr_cmd
+
+
+def _residual(plant: Plant, ic: InitialConditions, x: np.ndarray) -> np.ndarray:
+    """The six body accelerations (SI) with the unknowns ``x`` set and servos, rpm settled."""
+    plant.set_initial_state(ic, x[0], x[1])
+    # unclipped throttle on purpose: the Newton iterate may leave 0..1 before the check
+    plant.set_commands(*positions_to_commands(x))
+    plant.settle()
+    return np.array(plant.accelerations())
+
+
+def trim_level(plant: Plant, ic: InitialConditions) -> TrimResult:
+    v = ic.airspeed_mps
+    rho = isa_density(ic.home_alt_msl_m + ic.altitude_m)
+    qs = 0.5 * rho * v * v * plant.wing_area_m2
+    cl = plant.mass_kg * G0_MPS2 / qs
+    x = np.array([cl / 4.6, 0.0, 0.5, -0.5 * cl / 4.6, 0.0, 0.0])
+    steps = np.array([1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4])
+    plant.freeze_integration(True)
+    try:
+        r = _residual(plant, ic, x)
+        it = 0
+        for it in range(1, TRIM_MAX_ITERATIONS + 1):
+            jac = np.empty((6, 6))
+            for j in range(6):
+                xp = x.copy()
+                xp[j] += steps[j]
+                jac[:, j] = (_residual(plant, ic, xp) - r) / steps[j]
+            names = ("alpha", "bank", "throttle", "elevator", "aileron", "rudder")
+            dead = [names[j] for j in range(6) if not np.any(np.abs(jac[:, j]) > 1e-4)]
+            if dead:
+                raise TrimFailure(
+                    f"trim at {v:.2f} m/s failed: {', '.join(dead)} has no effect on the "
+                    "accelerations (dead control: check the model's coefficients, servo and "
+                    "engine)"
+                )
+            try:
+                dx = np.linalg.solve(jac, -r)
+            except np.linalg.LinAlgError as exc:
+                raise TrimFailure(
+                    f"trim at {v:.2f} m/s: singular Jacobian at iteration {it} ({exc}); "
+                    "a control has no effect (is the engine producing power?)"
+                ) from exc
+            # damp large steps in alpha/phi
+            scale = min(1.0, 2.0 * DEG / max(abs(dx[0]), 0.25 * abs(dx[1]), 1e-12))
+            x = x + scale * dx
+            _check_range(plant, ic, x)
+            r = _residual(plant, ic, x)
+            if np.max(np.abs(r)) < 1e-7:
+                break
+        else:
+            axes = (
+                ("udot", "m/s^2", "thrust does not balance drag (throttle)"),
+                ("vdot", "m/s^2", "side force not balanced (bank)"),
+                ("wdot", "m/s^2", "lift does not balance weight (alpha)"),
+                ("pdot", "rad/s^2", "rolling moment not balanced (aileron)"),
+                ("qdot", "rad/s^2", "pitching moment not balanced (elevator)"),
+                ("rdot", "rad/s^2", "yawing moment not balanced (rudder)"),
+            )
+            j = int(np.argmax(np.abs(r)))
+            name, unit, why = axes[j]
+            raise TrimFailure(
+                f"trim at {v:.2f} m/s did not converge in {TRIM_MAX_ITERATIONS} Newton "
+                f"iterations: {why}, "
+                f"{name} = {r[j]:.3g} {unit} left (all: udot, vdot, wdot, pdot, qdot, rdot = "
+                f"{np.array2string(r, precision=3)})"
+            )
+        _check_range(plant, ic, x, final=True)
+        # final state: servos and rpm settled at the solution with integration frozen, then
+        # the IC again (frozen translational integration holds the ECI position while the
+        # earth turns, so the settle frames move the longitude)
+        _residual(plant, ic, x)
+        plant.set_initial_state(ic, x[0], x[1])
+        # banked with alpha > 0, the ground track differs from the heading by about
+        # alpha sin(phi): turn the heading so that the COURSE is ic.course_rad
+        st = plant.state()
+        offset = math.remainder(st.course_rad - st.psi_rad, 2.0 * math.pi)
+        plant.psi_offset_rad = offset
+        plant.set_initial_state(ic, x[0], x[1], psi_offset_rad=offset)
+    finally:
+        plant.freeze_integration(False)
+    plant.start_clock()
+    da, de, dr, thr = positions_to_commands(x)
+    return TrimResult(
+        airspeed_mps=v,
+        alpha_rad=float(x[0]),
+        theta_rad=plant.fdm["attitude/theta-rad"],
+        elevator_rad=float(de),
+        aileron_rad=float(da),
+        rudder_rad=float(dr),
+        throttle=float(thr),
+        rpm=plant.rpm,
+        phi_rad=float(x[1]),
+        iterations=it,
+        residual=float(np.max(np.abs(r))),
+    )
+
+
+def _check_range(plant: Plant, ic: InitialConditions, x: np.ndarray, final: bool = False) -> None:
+    v = ic.airspeed_mps
+    alpha, phi, thr = x[0], x[1], x[2]
+    if not np.all(np.isfinite(x)):
+        raise TrimFailure(f"trim at {v:.2f} m/s diverged (non-finite iterate {x})")
+    if alpha > plant.alpha_stall_rad:
+        raise TrimRangeError(
+            f"airspeed {v:.2f} m/s: level flight needs alpha {alpha / DEG:.1f} deg, above the "
+            f"stall angle {plant.alpha_stall_rad / DEG:.1f} deg (too slow to trim)"
+        )
+    if thr > 1.0 + (0.0 if final else 0.5):
+        raise TrimRangeError(
+            f"airspeed {v:.2f} m/s: level flight needs throttle {thr:.2f} > 1 (faster than "
+            "the maximum level speed)"
+        )
+    if thr < 0.0 - (0.0 if final else 0.5):
+        raise TrimRangeError(
+            f"airspeed {v:.2f} m/s: level flight needs throttle {thr:.2f} < 0 (the engine's "
+            "idle power is more than the drag: too slow for this power curve)"
+        )
+    lim = SERVO_TRAVEL_RAD - SERVO_DEAD_ZONE_RAD
+    if final and max(abs(x[3]), abs(x[4]), abs(x[5])) > lim:
+        raise TrimRangeError(
+            f"airspeed {v:.2f} m/s: trim needs a surface beyond the servo travel "
+            f"(elevator {x[3] / DEG:.1f}, aileron {x[4] / DEG:.1f}, "
+            f"rudder {x[5] / DEG:.1f} deg)"
+        )
+    if abs(phi) > 30.0 * DEG:
+        raise TrimFailure(f"trim at {v:.2f} m/s diverged in bank ({phi / DEG:.1f} deg)")
