@@ -121,6 +121,7 @@ _ROW = row_function(_LAYOUTS)
 
 _new = tuple.__new__  # a NamedTuple record from all its fields (autopilot.base.new_record)
 _isfinite = math.isfinite
+_fsum_fast = sum  # a finite sum of the state means no NaN or inf in it (unless it overflows)
 
 
 def _non_finite_reason(t_s: float) -> str:
@@ -213,9 +214,7 @@ def fly(
             (n, e, _, alt, vn, ve, vd, _, crs, vt, phi, th, psi, p, q, r, alpha, _, _, _, _, _,
              _, wnt, wet, wdt) = tr  # fmt: skip
             # the checks of the truth that end a run, once per loop step
-            if not _isfinite(n + alt + phi + vt) and not (
-                _isfinite(n) and _isfinite(alt) and _isfinite(phi) and _isfinite(vt)
-            ):
+            if not _isfinite(_fsum_fast(tr)) and not all(map(_isfinite, tr)):
                 raise Divergence(_non_finite_reason(t))
             if alt <= 0.0:
                 raise Divergence(f"ground impact at t = {t:.2f} s")
@@ -336,10 +335,9 @@ def check_run_inputs(scenario: Scenario, seed: Any, duration_s: Any) -> tuple[in
     least one loop step."""
     if seed is None:
         seed = scenario.seed
-    if isinstance(seed, bool) or not isinstance(seed, int):
-        if not (hasattr(seed, "__index__") and not isinstance(seed, float)):
-            raise ValueError(f"seed={seed!r}: must be an integer 0..{SEED_MAX}")
-        seed = seed.__index__()
+    if isinstance(seed, bool) or not hasattr(seed, "__index__"):  # int, numpy integers
+        raise ValueError(f"seed={seed!r}: must be an integer 0..{SEED_MAX}")
+    seed = seed.__index__()
     if not 0 <= seed <= SEED_MAX:
         raise ValueError(f"seed={seed!r}: must be an integer 0..{SEED_MAX}")
     control_hz = scenario.rates.control_hz

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from sim.loop import run
 from sim.scenario import load_scenario, perturb
@@ -64,3 +65,141 @@ def test_perturbing_the_initial_state_moves_the_defaulted_references():
     )
     assert (p.autopilot.altitude_ref_m, p.autopilot.airspeed_ref_mps) == (300.0, 38.0)
     assert p == q
+
+
+# --- run() arguments: stop, context, commands, input checks ---------------------------------
+
+WARM_SCRIPT = """
+import hashlib, sys
+from sim.log import csv_text
+from sim.loop import run
+from sim.scenario import load_scenario, perturb
+sc = perturb(load_scenario(sys.argv[1]), {"wind.turbulence.model": sys.argv[2]})
+log = run(sc, seed=int(sys.argv[3]), duration_s=5.0).log
+print(hashlib.sha256(csv_text(log).encode()).hexdigest())
+"""
+
+
+def _alone_in_a_fresh_process(turbulence: str, seed: int) -> str:
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [sys.executable, "-c", WARM_SCRIPT, str(LOITER), turbulence, str(seed)],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    )
+    return out.stdout.strip()
+
+
+def test_a_run_with_a_warm_context_gives_the_bytes_of_the_run_alone():
+    """A worker's context, warmed by other runs (other scenarios, seeds, JSBSim's own
+    turbulence), changes nothing: the same run alone in a fresh process gives the same CSV."""
+    import hashlib
+
+    from sim.context import RunContext
+    from sim.log import csv_text
+
+    ctx = RunContext()
+    base = load_scenario(LOITER)
+    for turb, seed in (("milspec", 3), ("dryden", 4), ("none", 5)):
+        run(perturb(base, {"wind.turbulence.model": turb}), seed=seed, duration_s=3.0, context=ctx)
+    for turb, seed in (("dryden", 11), ("milspec", 12)):
+        sc = perturb(base, {"wind.turbulence.model": turb})
+        warm = run(sc, seed=seed, duration_s=5.0, context=ctx).log
+        digest = hashlib.sha256(csv_text(warm).encode()).hexdigest()
+        assert digest == _alone_in_a_fresh_process(turb, seed)
+    assert ctx.runs == 5
+
+
+def test_stop_ends_the_run_as_interrupted_and_keeps_the_log():
+    sc = load_scenario(LOITER)
+    calls = []
+
+    def stop() -> bool:
+        calls.append(1)
+        return len(calls) > 120  # checked once per loop step: stop at loop step 120
+
+    res = run(sc, duration_s=10.0, stop=stop)
+    assert res.status == "interrupted"
+    assert res.reason == "interrupted at t = 2.40 s"
+    assert len(res.log) == 120 and len(calls) == 121
+    full = run(sc, duration_s=10.0).log
+    pd.testing.assert_frame_equal(res.log, full.iloc[:120], check_exact=True)
+    assert np.isnan(res.metrics.time_to_10m_s)  # an interrupted run claims no capture
+
+
+class _LoggedCommands:
+    """Open-loop replay of the commands a log records."""
+
+    def __init__(self, log: pd.DataFrame) -> None:
+        cols = ["delta_a_cmd_rad", "delta_e_cmd_rad", "delta_r_cmd_rad", "throttle_cmd"]
+        self.rows = log[cols].to_numpy()
+
+    def surface_commands(self, k: int) -> tuple[float, float, float, float]:
+        a, e, r, t = self.rows[k]
+        return float(a), float(e), float(r), float(t)
+
+
+def test_replaying_a_runs_commands_open_loop_gives_the_same_log():
+    """The commands of a closed-loop run replayed open loop (same scenario and seed): every
+    column, sensors, path, law and autopilot included, comes out the same, bit for bit."""
+    sc = perturb(load_scenario(LOITER), {"wind.speed_mps": 6.0})
+    closed = run(sc, seed=3, duration_s=6.0)
+    replay = run(sc, seed=3, duration_s=6.0, commands=_LoggedCommands(closed.log))
+    assert replay.status == "completed"
+    pd.testing.assert_frame_equal(replay.log, closed.log, check_exact=True)
+    # and a different command sequence flies differently, with the same columns
+    tweaked = closed.log.copy()
+    tweaked["delta_a_cmd_rad"] += 0.01
+    other = run(sc, seed=3, duration_s=6.0, commands=_LoggedCommands(tweaked))
+    assert list(other.log.columns) == list(closed.log.columns)
+    assert not np.array_equal(other.log["true_phi_rad"], closed.log["true_phi_rad"])
+
+
+@pytest.mark.parametrize("seed", [1.5, -1, 2**32, True, "3", float("nan")])
+def test_bad_seed_is_a_clear_error(seed):
+    with pytest.raises(ValueError, match=r"seed=.*must be an integer 0\.\.4294967295"):
+        run(load_scenario(LOITER), seed=seed, duration_s=1.0)
+
+
+def test_seed_accepts_integers_of_any_integer_type():
+    sc = load_scenario(LOITER)
+    a = run(sc, seed=np.int64(7), duration_s=0.2)
+    assert a.seed == 7 and type(a.seed) is int
+    pd.testing.assert_frame_equal(a.log, run(sc, seed=7, duration_s=0.2).log, check_exact=True)
+    assert run(sc, seed=2**32 - 1, duration_s=0.04).status == "completed"
+
+
+@pytest.mark.parametrize("duration", [0.0, -1.0, 0.005, float("nan"), float("inf")])
+def test_duration_must_be_at_least_one_loop_step(duration):
+    with pytest.raises(ValueError, match="duration_s"):
+        run(load_scenario(LOITER), duration_s=duration)
+
+
+def test_one_loop_step_is_a_run():
+    res = run(load_scenario(LOITER), duration_s=0.02)
+    assert res.status == "completed" and len(res.log) == 1
+
+
+def test_a_nan_in_the_plant_state_stops_the_run_with_a_reason():
+    from sim.context import RunContext
+
+    class NanAfter(RunContext):
+        def trimmed_plant(self, scenario):
+            plant, trim = super().trimmed_plant(scenario)
+            real = plant.truth
+
+            def truth():  # east goes NaN from t = 1 s on
+                t = real()
+                return t if plant.sim_time_s < 1.0 - 1e-9 else (t[0], float("nan"), *t[2:])
+
+            plant.truth = truth
+            return plant, trim
+
+    res = run(load_scenario(LOITER), duration_s=5.0, context=NanAfter())
+    assert res.status == "diverged"
+    assert res.reason == "non-finite plant state at t = 1.00 s"
+    assert len(res.log) == 50
