@@ -50,6 +50,8 @@ from core.angles import wrap_pi
 from guidance.base import GuidanceInput
 
 _TWO_PI = 2.0 * math.pi
+_PI = math.pi
+_isfinite = math.isfinite
 V_FLOOR_MPS = 1.0
 """Lowest ground speed (m/s) a law is given (see PathOutput.guidance_input)."""
 _EPS_ANGLE = 1e-9
@@ -536,15 +538,22 @@ class PathManager:
         """(y_m, chi_e_rad) of a position and ground velocity on the ACTIVE segment, without
         switching or scheduling: for logging the truth beside what guidance saw."""
         seg = self._plans[self._mission_index].segments[self._segment]
-        geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
-        y, chi_r, _, _, _ = geo(seg, north_m, east_m)
-        return y, wrap_pi(math.atan2(ve_mps, vn_mps) - chi_r)
+        if isinstance(seg, _Line):  # _line_geometry's y and chi_R, inline
+            rn = seg.right
+            y = (north_m - seg.start[0]) * rn[0] + (east_m - seg.start[1]) * rn[1]
+            chi_r = seg.chi_r
+        else:
+            y, chi_r, _, _, _ = _arc_geometry(seg, north_m, east_m)
+        chi_e = math.atan2(ve_mps, vn_mps) - chi_r
+        return y, (chi_e if -_PI < chi_e <= _PI else wrap_pi(chi_e))
 
     def update(
         self, north_m: float, east_m: float, vn_mps: float, ve_mps: float, t_s: float
     ) -> PathOutput:
         """Geometry of the current segment at position (m), ground velocity (m/s), time (s)."""
-        if not _finite(north_m, east_m, vn_mps, ve_mps, t_s):
+        if not _isfinite(north_m + east_m + vn_mps + ve_mps + t_s) and not _finite(
+            north_m, east_m, vn_mps, ve_mps, t_s
+        ):
             raise ValueError(
                 f"PathManager.update: non-finite input north_m={north_m!r}, east_m={east_m!r}, "
                 f"vn_mps={vn_mps!r}, ve_mps={ve_mps!r}, t_s={t_s!r}"
@@ -557,8 +566,10 @@ class PathManager:
             self._segment = 0
         plan = self._plans[self._mission_index]
         seg = plan.segments[self._segment]
-        geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
-        y, chi_r, curvature, dist, passed = geo(seg, north_m, east_m)
+        is_line = isinstance(seg, _Line)
+        y, chi_r, curvature, dist, passed = (_line_geometry if is_line else _arc_geometry)(
+            seg, north_m, east_m
+        )
         v = math.hypot(vn_mps, ve_mps)
         if passed or dist <= self.switch_lead_s * v:
             nxt = self._segment + 1
@@ -567,20 +578,25 @@ class PathManager:
             if nxt != self._segment:
                 self._segment = nxt
                 seg = plan.segments[nxt]
-                geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
+                is_line = isinstance(seg, _Line)
+                geo = _line_geometry if is_line else _arc_geometry
                 y, chi_r, curvature, dist, _ = geo(seg, north_m, east_m)
         chi = math.atan2(ve_mps, vn_mps) if v > 0.0 else chi_r
+        chi_r_w = chi_r if -_PI < chi_r <= _PI else wrap_pi(chi_r)  # wrap_pi, in-range fast
+        chi_e = chi - chi_r
+        if not -_PI < chi_e <= _PI:
+            chi_e = wrap_pi(chi_e)
         return _new_tuple(
             PathOutput,
             (
                 y,  # y_m
-                wrap_pi(chi_r),  # chi_r_rad
+                chi_r_w,  # chi_r_rad
                 curvature * v,  # chi_r_dot_radps: +-V/R on arcs, 0 on lines (2.50)
-                wrap_pi(chi - chi_r),  # chi_e_rad
+                chi_e,  # chi_e_rad
                 curvature,  # curvature_1pm
                 v,  # v_mps
                 seg.leg,  # leg_index
-                "line" if isinstance(seg, _Line) else "arc",  # segment
+                "line" if is_line else "arc",  # segment
                 max(dist, 0.0),  # dist_to_switch_m
                 self._mission_index,  # mission_index
             ),
