@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from core.constants import FT_M
+from core.constants import FT_M, KT_MPS
 
 _exp = math.exp
 _sqrt = math.sqrt
@@ -45,7 +45,6 @@ JSBSIM_TURBULENCE = ("milspec", "tustin")
 FT = FT_M
 W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
 """MIL-F-8785C wind speed at 20 ft for light/moderate/severe turbulence (knots)."""
-KT = 0.514444
 SEVERITIES = ("light", "moderate", "severe")
 
 
@@ -248,7 +247,11 @@ class WindField:
                     f"wind.turbulence.severity={sev!r}: the dryden model takes light, moderate "
                     "or severe"
                 )
-            w20 = turb.wind_at_20ft_mps if turb.wind_at_20ft_mps is not None else (W20_KT[sev] * KT)
+            w20 = (
+                turb.wind_at_20ft_mps
+                if turb.wind_at_20ft_mps is not None
+                else (W20_KT[sev] * KT_MPS)
+            )
             self.dryden = DrydenTurbulence(w20, rng)
         # Mean wind direction (TO) for the Dryden axes; north if there is no mean wind.
         self._dir_to = math.atan2(*reversed(from_to_ned(1.0, params.from_rad)))
