@@ -196,7 +196,7 @@ def fly(
     stall_v, alpha_stall = plant.stall_speed_mps, plant.alpha_stall_rad
     stall_limit = STALL_MARGIN * stall_v
     stall_timer = 0.0
-    sw = (0.0, 0.0, 0.0)  # the wind vector set for the previous step
+    sw = plant.applied_wind_ned()  # the wind set for the previous step (the trim's at k = 0)
     nan = math.nan
     ah = gp = ba = pi = pout = ginp = gout = None
     status, reason = "completed", "duration reached"

@@ -83,12 +83,10 @@ def measure_roll_damping(
     plant.freeze_integration(True)
     try:
         for sgn in (+1.0, -1.0):
-            plant.set_initial_state(
-                ic2, tr.alpha_rad, tr.phi_rad, sgn * dp_radps, plant.psi_offset_rad
-            )
+            plant.set_initial_state(ic2, tr.alpha_rad, tr.phi_rad, sgn * dp_radps)
             plant.settle()
             pd.append(plant.accelerations()[3])
-        plant.set_initial_state(ic2, tr.alpha_rad, tr.phi_rad, 0.0, plant.psi_offset_rad)
+        plant.set_initial_state(ic2, tr.alpha_rad, tr.phi_rad, 0.0)
         plant.settle()
     finally:
         plant.freeze_integration(False)

@@ -26,18 +26,22 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import re
+import shutil
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass, fields
+from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from core.constants import FT_M, G0_MPS2, KT_MPS, LBF_N, RAD_PER_DEG, SLUG_FT2_KGM2
+from sim.plant_params import PlantParams
 
 if TYPE_CHECKING:
-    from sim.trim import TrimResult
+    from sim.trim import TrimResult, TrimSolution
 
 FT = FT_M
 DEG = RAD_PER_DEG
@@ -147,8 +151,96 @@ _atan2 = math.atan2
 
 
 def default_aircraft_root() -> Path:
-    """The project's ``aircraft/`` folder (beside ``sim/``)."""
-    return Path(__file__).resolve().parent.parent / "aircraft"
+    """The packaged ``aircraft/`` folder (the ``aircraft`` data package, found with
+    importlib.resources: beside ``sim/`` in the source tree and in an installed wheel alike)."""
+    root = resources.files("aircraft")
+    path = Path(str(root))
+    if not (path / "yak54" / "yak54.xml").is_file():  # a zipped install: JSBSim needs files
+        raise ModelFileError(
+            f"the packaged aircraft model is not a folder on disk ({root}); install the "
+            "yak54sim package unzipped"
+        )
+    return path
+
+
+_RUNTIME_PROPERTIES = {
+    "cy0": "aero/cy0-offset",
+    "roll_damping_scale": "aero/scale/roll-damping",
+    "aileron_power_scale": "aero/scale/aileron-power",
+    "dihedral_scale": "aero/scale/dihedral",
+    "yaw_stability_scale": "aero/scale/yaw-stability",
+    "side_force_scale": "aero/scale/side-force",
+}
+"""PlantParams fields applied as run-time properties of the model."""
+_LOAD_TIME_FIELDS = frozenset(
+    {
+        "mass_scale",
+        "ixx_scale",
+        "iyy_scale",
+        "izz_scale",
+        "servo_delay_s",
+        "servo_bandwidth_scale",
+    }
+)
+"""PlantParams fields JSBSim reads once at load (applied to a copy of the model files)."""
+
+
+def _scale_element(text: str, pattern: str, factor: float, what: str) -> str:
+    """Multiply the number of every element matching ``pattern`` (regex with groups: opening
+    tag, number, closing tag) by ``factor``."""
+    rx = re.compile(pattern)
+    if not rx.search(text):
+        raise ModelFileError(f"model copy: no {what} to scale")
+    return rx.sub(lambda m: f"{m[1]}{float(m[2]) * factor!r}{m[3]}", text)
+
+
+def _set_element(text: str, pattern: str, value: float, what: str) -> str:
+    rx = re.compile(pattern)
+    if not rx.search(text):
+        raise ModelFileError(f"model copy: no {what} to set")
+    return rx.sub(lambda m: f"{m[1]}{float(value)!r}{m[3]}", text)
+
+
+def write_model_copy(root: Path, model: str, params: PlantParams, dest: Path) -> Path:
+    """Copy ``root/model`` under ``dest/aircraft`` with the load-time fields of ``params``
+    written into it; returns the copy's aircraft root. Only the values the fields name change:
+    empty weight, tank contents and capacity (``mass_scale``), ``<ixx>``/``<iyy>``/``<izz>``,
+    the servo's ``<delay>`` and the coefficients of its second-order filter (A.1)."""
+    out = dest / "aircraft"
+    shutil.copytree(root / model, out / model)
+    f = out / model / f"{model}.xml"
+    text = f.read_text(encoding="utf-8")
+    num = r"([-+0-9.eE]+)"
+    if params.mass_scale != 1.0:
+        for tag in ("emptywt", "contents", "capacity"):
+            text = _scale_element(
+                text, rf"(<{tag} unit=\"KG\">\s*){num}(\s*</{tag}>)", params.mass_scale, tag
+            )
+    for axis in ("ixx", "iyy", "izz"):
+        factor = getattr(params, f"{axis}_scale")
+        if factor != 1.0:
+            text = _scale_element(
+                text, rf"(<{axis} unit=\"KG\*M2\">\s*){num}(\s*</{axis}>)", factor, axis
+            )
+    f.write_text(text, encoding="utf-8")
+    nominal = PlantParams()
+    for sysfile in (out / model / "systems").glob("*.xml"):
+        text = sysfile.read_text(encoding="utf-8")
+        if "<second_order_filter" not in text:
+            continue
+        if params.servo_delay_s != nominal.servo_delay_s:
+            text = _set_element(
+                text,
+                rf"(<delay type=\"time\">\s*){num}(\s*</delay>)",
+                params.servo_delay_s,
+                "delay",
+            )
+        k = params.servo_bandwidth_scale
+        if k != 1.0:
+            for tag, power in (("c3", 2), ("c5", 1), ("c6", 2)):
+                text = _scale_element(text, rf"(<{tag}>\s*){num}(\s*</{tag}>)", k**power, tag)
+        sysfile.write_text(text, encoding="utf-8")
+    return out
 
 
 def dead_zone_inverse(position: float, half_width: float = SERVO_DEAD_ZONE_RAD) -> float:
@@ -205,11 +297,14 @@ class Plant:
         aircraft_root: Path | None = None,
         model: str = "yak54",
         cy0: float | None = None,
+        params: PlantParams | None = None,
     ) -> None:
-        """Load ``model`` from ``aircraft_root`` (default: the project's ``aircraft/``).
+        """Load ``model`` from ``aircraft_root`` (default: the packaged ``aircraft/``).
 
-        ``cy0`` overrides the model's side-force offset (``aero/cy0-offset``, thesis section
-        4.4: -0.013); ``None`` keeps the model's value.
+        ``params`` (:class:`sim.plant_params.PlantParams`) are the plant-uncertainty factors
+        (see :meth:`_apply_params`); ``None`` or the nominal record flies the model unchanged,
+        bit for bit. ``cy0`` overrides the side-force offset (``aero/cy0-offset``, thesis
+        section 4.4: -0.013) on top of ``params``; ``None`` keeps it.
         """
         if int(physics_hz) != physics_hz or physics_hz <= 0:
             raise ValueError(f"physics_hz={physics_hz!r} must be a positive integer")
@@ -234,6 +329,14 @@ class Plant:
 
         self._model_file = model_file
         self._cy0 = cy0
+        self.params = params if params is not None else PlantParams()
+        self._load_root = self.aircraft_root
+        self._copy: tempfile.TemporaryDirectory[str] | None = None
+        if _LOAD_TIME_FIELDS & set(self.params.changed()):
+            self._copy = tempfile.TemporaryDirectory(prefix="yak54sim-model-")
+            self._load_root = write_model_copy(
+                self.aircraft_root, model, self.params, Path(self._copy.name)
+            )
         self._fdm = None
         self._load()
         self._t0_s = 0.0
@@ -252,17 +355,19 @@ class Plant:
         self.alpha_stall_rad = ALPHA_STALL_RAD
         self.stall_speed_mps = self.stall_speed_at(650.0)
         self.last_trim: TrimResult | None = None
+        self.last_trim_solution: TrimSolution | None = None
 
     def _load(self) -> None:
         """Create a fresh FGFDMExec and load the model (dt set before loading)."""
         os.environ["JSBSIM_DEBUG"] = "0"
         import jsbsim  # the simulator side only; guidance/ and autopilot/ never import it
 
-        model_dir = self.aircraft_root / self.model
+        root = self._load_root
+        model_dir = root / self.model
         with _captured_output() as log:
-            fdm = jsbsim.FGFDMExec(str(self.aircraft_root.parent), None)
+            fdm = jsbsim.FGFDMExec(str(root.parent), None)
             fdm.set_debug_level(0)
-            fdm.set_aircraft_path(str(self.aircraft_root))
+            fdm.set_aircraft_path(str(root))
             fdm.set_engine_path(str(model_dir / "engine"))
             fdm.set_systems_path(str(model_dir / "systems"))
             fdm.set_dt(self.dt_s)  # before load_model: filter coefficients use dt at load
@@ -289,9 +394,27 @@ class Plant:
         fdm["simulation/integrator/rate/rotational"] = 3
         self._default_integrators = [fdm[name] for name in _INTEGRATORS]
         self._bind_nodes()
+        self._apply_params()
         if self._cy0 is not None:
             self._node("aero/cy0-offset").set_double_value(float(self._cy0))
         self._pristine = True
+
+    def _apply_params(self) -> None:
+        """Apply :attr:`params` to the loaded model, each field to the one quantity it names.
+
+        Run-time properties (only the fields that differ from nominal are written, so a
+        nominal record leaves the model's own values): ``cy0`` -> ``aero/cy0-offset``; the
+        derivative-group scales -> ``aero/scale/*``, factors of 1.0 in the aerodynamic
+        functions of yak54.xml (``roll_damping_scale`` on Cl_p, ``aileron_power_scale`` on
+        Cl_da, ``dihedral_scale`` on Cl_beta, ``yaw_stability_scale`` on Cn_beta,
+        ``side_force_scale`` on CY_beta). JSBSim reads the mass, the inertias and the servo
+        constants once at load: ``mass_scale`` (empty weight and fuel), ``ixx/iyy/izz_scale``,
+        ``servo_delay_s`` and ``servo_bandwidth_scale`` (natural frequency of (A.1): c3 = c6 =
+        729 k^2, c5 = 48 k) are written into a copy of the model (:func:`write_model_copy`)."""
+        changed = self.params.changed()
+        for name, prop in _RUNTIME_PROPERTIES.items():
+            if name in changed:
+                self._node(prop).set_double_value(float(changed[name]))
 
     # ----------------------------------------------------------------------------------------
     # property nodes
@@ -464,6 +587,15 @@ class Plant:
         for node, v in zip(self._n_wind, (north_mps, east_mps, down_mps), strict=True):
             node.set_double_value(v / FT)
 
+    def applied_wind_ned(self) -> tuple[float, float, float]:
+        """Steady wind + gust now set on the model (m/s, NED, the vector the air moves TO):
+        what was set, without JSBSim's own turbulence."""
+        s = [
+            a.get_double_value() + b.get_double_value()
+            for a, b in zip(self._n_wind, self._n_gust, strict=True)
+        ]
+        return (s[0] * FT, s[1] * FT, s[2] * FT)
+
     def set_wind_from(self, speed_mps: float, from_rad: float) -> None:
         """Meteorological wind: ``speed_mps`` blowing FROM ``from_rad`` (rad from north)."""
         self.set_steady_wind_ned(
@@ -552,12 +684,15 @@ class Plant:
         alpha_rad: float,
         phi_rad: float,
         p_radps: float = 0.0,
-        psi_offset_rad: float = 0.0,
+        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> None:
-        """JSBSim's initial conditions (``run_ic``) from ``ic`` with the given angle of attack,
-        bank and roll rate (beta = 0, gamma = 0, q = r = 0); the heading is the course minus
-        ``psi_offset_rad``. Servo and engine states are kept (the trim settles them)."""
-        self._set_ic(ic, alpha_rad, phi_rad, p_radps, psi_offset_rad)
+        """JSBSim's initial conditions (``run_ic``) for flight in the air mass of the steady
+        ``wind_ned`` (m/s, TO): airspeed ``ic.airspeed_mps``, the given angle of attack and
+        bank, zero sideslip, level in the air, roll rate ``p_radps`` (q = r = 0), ground COURSE
+        ``ic.course_rad`` (the heading is what the wind triangle needs, :func:`air_mass_state`);
+        the atmosphere's steady wind is set to ``wind_ned``. Servo and engine states are kept
+        (the trim settles them)."""
+        self._set_ic(ic, alpha_rad, phi_rad, p_radps, wind_ned)
 
     def set_commands(
         self, aileron_rad: float, elevator_rad: float, rudder_rad: float, throttle: float
@@ -582,13 +717,9 @@ class Plant:
 
     @property
     def psi_offset_rad(self) -> float:
-        """Heading minus course of the last trim (rad): the heading is turned so that the
-        COURSE is the initial course."""
+        """Course minus heading of the last initial state (rad): the heading is turned so that
+        the ground COURSE is the initial course (wind correction and alpha sin(phi))."""
         return self._psi_offset_rad
-
-    @psi_offset_rad.setter
-    def psi_offset_rad(self, value: float) -> None:
-        self._psi_offset_rad = value
 
     def start_clock(self) -> None:
         """Time zero of the run is now (``sim_time_s`` and ``state().t_s`` count from here)."""
@@ -600,28 +731,39 @@ class Plant:
         alpha_rad: float,
         phi_rad: float,
         p_radps: float = 0.0,
-        psi_offset_rad: float = 0.0,
+        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> None:
         fdm = self._fdm
         lat0 = ic.home_lat_deg * DEG
         r_m, r_n = _radii(lat0)
         lat = lat0 + ic.north_m / r_m
         lon = ic.home_lon_deg * DEG + ic.east_m / (r_n * math.cos(lat0))
+        theta, psi, (vn, ve, vd) = air_mass_state(
+            ic.airspeed_mps, alpha_rad, phi_rad, ic.course_rad, wind_ned
+        )
+        wn, we, wd = wind_ned
+        # the air mass: JSBSim's IC wind, which run_ic copies into the atmosphere (the exact
+        # components are set again after run_ic)
+        fdm["ic/vw-mag-fps"] = math.hypot(wn, we) / FT
+        fdm["ic/vw-dir-deg"] = math.degrees(math.atan2(we, wn)) if (wn or we) else 0.0
         fdm["ic/lat-geod-rad"] = lat
         fdm["ic/long-gc-rad"] = lon
         fdm["ic/terrain-elevation-ft"] = ic.home_alt_msl_m / FT
         fdm["ic/h-sl-ft"] = (ic.home_alt_msl_m + ic.altitude_m) / FT
-        fdm["ic/psi-true-rad"] = (ic.course_rad - psi_offset_rad) % (2.0 * math.pi)
         fdm["ic/phi-rad"] = phi_rad
+        fdm["ic/theta-rad"] = theta
+        fdm["ic/psi-true-rad"] = psi % (2.0 * math.pi)
         fdm["ic/p-rad_sec"] = p_radps
         fdm["ic/q-rad_sec"] = 0.0
         fdm["ic/r-rad_sec"] = 0.0
-        fdm["ic/vt-fps"] = ic.airspeed_mps / FT
-        fdm["ic/gamma-rad"] = 0.0
-        fdm["ic/alpha-rad"] = alpha_rad
-        fdm["ic/beta-rad"] = 0.0
-        fdm["ic/vt-fps"] = ic.airspeed_mps / FT
+        # ground velocity last (JSBSim then keeps it and the attitude; alpha, beta and the
+        # airspeed follow from it and the wind)
+        fdm["ic/vn-fps"] = vn / FT
+        fdm["ic/ve-fps"] = ve / FT
+        fdm["ic/vd-fps"] = vd / FT
         fdm.run_ic()
+        self.set_steady_wind_ned(wn, we, wd)
+        self._psi_offset_rad = math.remainder(ic.course_rad - psi, 2.0 * math.pi)
 
     def _set_home(self, ic: InitialConditions) -> None:
         self._home_lat_rad = ic.home_lat_deg * DEG
@@ -645,18 +787,28 @@ class Plant:
                 return
             last = rpm
 
-    def reset(self, ic: InitialConditions | None = None, trim: bool = True) -> TrimResult:
-        """Set the initial conditions, start the engine and trim straight, wings-level flight.
+    def reset(
+        self,
+        ic: InitialConditions | None = None,
+        trim: bool = True,
+        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        solution: TrimSolution | None = None,
+    ) -> TrimResult:
+        """Set the initial conditions, start the engine and trim straight, wings-level flight
+        in the air mass of the steady wind ``wind_ned`` (m/s, the vector the air moves TO).
 
-        The trim (unknowns alpha, phi, throttle, elevator, aileron, rudder; beta = 0, gamma = 0,
-        p = q = r = 0) zeroes the six body accelerations. The side-force offset Cy0 = -0.013
-        (section 4.4) makes the straight trim slightly banked (about +4.5 deg at 33 m/s) with
-        zero sideslip, as the aircraft flies with its rudder near neutral. Afterwards the
-        commands are set so the trimmed state holds: continuing with
-        ``set_controls(trim.aileron_rad, trim.elevator_rad, trim.rudder_rad, trim.throttle)``
-        flies it on. Wind, gust and turbulence are cleared. The course is ic.course_rad (the
-        heading differs by about alpha sin(phi), 0.17 deg at 33 m/s).
-        ``trim=False`` starts wings level at alpha 0 with centred surfaces and half throttle.
+        The trim (:mod:`sim.trim`; unknowns alpha, phi, throttle, elevator, aileron, rudder;
+        beta = 0, level in the air, p = q = r = 0) zeroes the six body accelerations. The
+        side-force offset Cy0 = -0.013 (section 4.4) makes the straight trim slightly banked
+        (about +3.8 deg at 33 m/s) with zero sideslip. Airspeed, sideslip and the ground
+        velocity are consistent with the wind from the first step: the airspeed is
+        ``ic.airspeed_mps``, the ground COURSE is ``ic.course_rad`` and the heading is what the
+        wind triangle needs. Afterwards the commands are set so the trimmed state holds:
+        continuing with ``set_controls(trim.aileron_rad, trim.elevator_rad, trim.rudder_rad,
+        trim.throttle)`` flies it on. Gust and turbulence are cleared; the steady wind is
+        ``wind_ned``. ``solution`` (a :class:`sim.trim.TrimSolution` of the same inputs) skips
+        the Newton solve; the final state is the same either way. ``trim=False`` starts wings
+        level at alpha 0 with centred surfaces and half throttle.
         """
         ic = ic if ic is not None else InitialConditions()
         v = ic.airspeed_mps
@@ -668,20 +820,17 @@ class Plant:
         if not self._pristine:
             self._load()
         self._pristine = False
-        self._set_home(ic)
-        self._clear_wind()
-        for node in self._n_norm:
-            node.set_double_value(0.0)
-        self._fdm["fcs/mixture-cmd-norm"] = 1.0
+        self._prepare(ic)
         h_msl = ic.home_alt_msl_m + ic.altitude_m
         self.stall_speed_mps = self.stall_speed_at(h_msl)
         if not trim:
-            self._set_ic(ic, 0.0, 0.0)
+            self._set_ic(ic, 0.0, 0.0, 0.0, wind_ned)
             self.set_controls(0.0, 0.0, 0.0, 0.5)
             self._freeze(True)
             self._settle()
             self._freeze(False)
-            self._set_ic(ic, 0.0, 0.0)  # the settle frames moved the longitude (earth turns)
+            # the settle frames moved the longitude (earth turns)
+            self._set_ic(ic, 0.0, 0.0, 0.0, wind_ned)
             self._t0_s = self._n_time.get_double_value()
             from sim.trim import TrimResult
 
@@ -693,11 +842,74 @@ class Plant:
                 f"airspeed {v:.2f} m/s is below the 1-g stall speed {self.stall_speed_mps:.2f} m/s "
                 f"at {h_msl:.0f} m MSL (CL_max {CL_MAX}): no level trim exists"
             )
-        from sim.trim import trim_level  # the solver lives beside the plant, not in it
+        from sim.trim import establish, solve  # the solver lives beside the plant, not in it
 
-        res = trim_level(self, ic)
+        if solution is None:
+            solution = solve(self, ic, wind_ned)
+            # the final state is established on a fresh model from the solution alone, so it
+            # does not depend on the Newton path (a solution reused from a RunContext gives the
+            # same state, bit for bit)
+            self._load()
+            self._prepare(ic)
+        self._pristine = False
+        res = establish(self, ic, wind_ned, solution)
         self.last_trim = res
+        self.last_trim_solution = solution
         return res
+
+    def _prepare(self, ic: InitialConditions) -> None:
+        """Home point, wind cleared, normalised commands zero, mixture rich."""
+        self._set_home(ic)
+        self._clear_wind()
+        for node in self._n_norm:
+            node.set_double_value(0.0)
+        self._fdm["fcs/mixture-cmd-norm"] = 1.0
+
+
+def air_mass_state(
+    airspeed_mps: float,
+    alpha_rad: float,
+    phi_rad: float,
+    course_rad: float,
+    wind_ned: tuple[float, float, float],
+) -> tuple[float, float, tuple[float, float, float]]:
+    """(theta_rad, psi_rad, ground velocity NED m/s) of flight at ``airspeed_mps`` with angle of
+    attack ``alpha_rad``, zero sideslip, bank ``phi_rad``, level in the air mass, on the ground
+    course ``course_rad`` in the steady wind ``wind_ned`` (TO).
+
+    With beta = 0 the air velocity is V (cos alpha, 0, sin alpha) in body axes; level in the
+    air: tan(theta) = cos(phi) tan(alpha); the air track is the heading plus
+    delta = atan2(-sin(phi) sin(alpha), cos(theta) cos(alpha) + sin(theta) cos(phi) sin(alpha)).
+    The wind triangle gives the air track chi_a on the course: V sin(chi_a - course) = -w_perp,
+    w_perp the wind across the course; ground velocity = air velocity + wind. ``TrimRangeError``
+    when the wind across the course reaches the airspeed or the ground speed along it is not
+    positive.
+    """
+    v = airspeed_mps
+    theta = math.atan(math.cos(phi_rad) * math.tan(alpha_rad))
+    fwd = math.cos(theta) * math.cos(alpha_rad) + math.sin(theta) * math.cos(phi_rad) * math.sin(
+        alpha_rad
+    )
+    delta = math.atan2(-math.sin(phi_rad) * math.sin(alpha_rad), fwd)
+    wn, we, wd = wind_ned
+    if not (wn or we):
+        chi_a = course_rad
+    else:
+        w_perp = -wn * math.sin(course_rad) + we * math.cos(course_rad)
+        if abs(w_perp) >= v:
+            raise TrimRangeError(
+                f"a wind of {w_perp:.1f} m/s across the initial course is at least the airspeed "
+                f"{v:.1f} m/s: no heading holds the course"
+            )
+        chi_a = course_rad + math.asin(-w_perp / v)
+    vn = v * math.cos(chi_a) + wn
+    ve = v * math.sin(chi_a) + we
+    if vn * math.cos(course_rad) + ve * math.sin(course_rad) <= 0.0:
+        raise TrimRangeError(
+            f"the wind ({wn:.1f}, {we:.1f}) m/s N/E is at least the airspeed {v:.1f} m/s against "
+            "the initial course: the aircraft cannot make way along it"
+        )
+    return theta, chi_a - delta, (vn, ve, wd)
 
 
 def dead_zone(cmd: float, half_width: float = SERVO_DEAD_ZONE_RAD) -> float:

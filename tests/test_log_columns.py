@@ -106,8 +106,8 @@ def test_wind_columns_are_the_set_wind_and_close_the_wind_triangle(quiet):
     np.testing.assert_allclose(df["wind_n_mps"], -v * math.cos(frm), atol=1e-12)
     np.testing.assert_allclose(df["wind_e_mps"], -v * math.sin(frm), atol=1e-12)
     np.testing.assert_allclose(df["wind_d_mps"], 0.0, atol=1e-12)
-    # airspeed = |ground velocity - wind| once the wind acts (the row's truth is one step old)
-    d = df.iloc[1:]
+    # airspeed = |ground velocity - wind| from the first row (the start is trimmed in the wind)
+    d = df
     air = np.sqrt(
         (d["true_vn_mps"] - d["wind_n_mps"]) ** 2
         + (d["true_ve_mps"] - d["wind_e_mps"]) ** 2

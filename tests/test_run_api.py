@@ -95,8 +95,9 @@ def _alone_in_a_fresh_process(turbulence: str, seed: int) -> str:
 
 
 def test_a_run_with_a_warm_context_gives_the_bytes_of_the_run_alone():
-    """A worker's context, warmed by other runs (other scenarios, seeds, JSBSim's own
-    turbulence), changes nothing: the same run alone in a fresh process gives the same CSV."""
+    """A worker's context, warmed by other runs (other seeds, JSBSim's own turbulence) and
+    reusing their trim solution, changes nothing: the same run alone in a fresh process
+    (which solves its own trim) gives the same CSV."""
     import hashlib
 
     from sim.context import RunContext
@@ -112,6 +113,7 @@ def test_a_run_with_a_warm_context_gives_the_bytes_of_the_run_alone():
         digest = hashlib.sha256(csv_text(warm).encode()).hexdigest()
         assert digest == _alone_in_a_fresh_process(turb, seed)
     assert ctx.runs == 5
+    assert ctx.trim_hits == 4  # one initial state and wind: solved once, reused four times
 
 
 def test_stop_ends_the_run_as_interrupted_and_keeps_the_log():

@@ -77,6 +77,14 @@
     <!-- Side-force offset of section 4.4 (propeller downwash on the fin), settable at run time
          for sensitivity studies (0 removes it). -->
     <property value="-0.013">aero/cy0-offset</property>
+    <!-- Plant-uncertainty factors (sim/plant_params.py, the scenario's plant: section), 1.0 for
+         the nominal model: each multiplies one derivative of Table B.1 in its function below
+         (a factor of exactly 1.0 changes no number). -->
+    <property value="1.0">aero/scale/roll-damping</property>
+    <property value="1.0">aero/scale/aileron-power</property>
+    <property value="1.0">aero/scale/dihedral</property>
+    <property value="1.0">aero/scale/yaw-stability</property>
+    <property value="1.0">aero/scale/side-force</property>
     <!-- Command summing: thesis delta (rad) + standard normalised inputs (+-1 = +-50 deg). -->
     <channel name="commands">
       <fcs_function name="fcs/aileron-cmd-total-rad">
@@ -309,6 +317,7 @@
           <property>metrics/Sw-sqft</property>
           <property>aero/beta-rad</property>
           <value> -0.2707 </value>
+          <property>aero/scale/side-force</property>
         </product>
       </function>
       <function name="aero/force/CY_p">
@@ -351,6 +360,7 @@
           <property>metrics/bw-ft</property>
           <property>aero/beta-rad</property>
           <value> -0.0220 </value>
+          <property>aero/scale/dihedral</property>
         </product>
       </function>
       <function name="aero/moment/Cl_p">
@@ -362,6 +372,7 @@
           <property>aero/bi2vel</property>
           <property>velocities/p-aero-rad_sec</property>
           <value> -0.5858 </value>
+          <property>aero/scale/roll-damping</property>
         </product>
       </function>
       <function name="aero/moment/Cl_r">
@@ -383,6 +394,7 @@
           <property>metrics/bw-ft</property>
           <property>fcs/aileron-pos-rad</property>
           <value> 0.3707 </value>
+          <property>aero/scale/aileron-power</property>
         </product>
       </function>
       <function name="aero/moment/Cl_dr">
@@ -451,6 +463,7 @@
           <property>metrics/bw-ft</property>
           <property>aero/beta-rad</property>
           <value> 0.1007 </value>
+          <property>aero/scale/yaw-stability</property>
         </product>
       </function>
       <function name="aero/moment/Cn_p">
