@@ -432,3 +432,25 @@ def test_position_across_the_antimeridian(plant, home_lon_deg):
     assert s.east_m == pytest.approx(250.0, abs=0.01)
     plant.run_steps(400)  # 2 s eastward at 33 m/s
     assert plant.state().east_m == pytest.approx(250.0 + 66.0, abs=2.0)
+
+
+def test_every_model_file_is_package_data():
+    """A non-editable install carries the model (CI installs one and flies run-scenario): every
+    file under aircraft/ matches the package-data patterns of pyproject.toml, and the plant
+    finds the folder with importlib.resources."""
+    import tomllib
+
+    from sim.plant import default_aircraft_root
+
+    patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "package-data"
+    ]["aircraft"]
+    pkg = ROOT / "aircraft"
+    files = {
+        p.relative_to(pkg)
+        for p in pkg.rglob("*")
+        if p.is_file() and "__pycache__" not in p.parts and p.name != "__init__.py"
+    }
+    covered = {p.relative_to(pkg) for pat in patterns for p in pkg.glob(pat)}
+    assert files and files <= covered, sorted(map(str, files - covered))
+    assert default_aircraft_root() == pkg
