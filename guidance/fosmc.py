@@ -83,6 +83,10 @@ class _FOSMCLaw:
     def _k_eps_phimax(self) -> tuple[float, float, float]:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def _m_and_slope(self, y_m: float) -> tuple[float, float]:
+        """(m(y), m'(y)) in one call (the laws' hot path); subclasses may fuse the two."""
+        return self._m(y_m), self._dm_dy(y_m)
+
     # --- common interface -------------------------------------------------------------------
     def reset(self) -> None:
         """FOSMC laws are static maps of the measured state: nothing to reset."""
@@ -104,10 +108,11 @@ class _FOSMCLaw:
         if not (_isfinite(y + chi_e + phi + v + chi_r_dot + curvature + dt) and v > 0 and dt > 0):
             inp.check_finite(self.name)  # raises, naming the field
         k, eps, phi_max = self._k_eps_phimax()
-        s = _remainder(chi_e + self._m(y), _TWO_PI)  # sigma (wrap_sliding)
+        m, dm_dy = self._m_and_slope(y)
+        s = _remainder(chi_e + m, _TWO_PI)  # sigma (wrap_sliding)
         # Equivalent control (3.7) / (3.30) / eq. (A) of docs/equations.md for sigma_z:
         # u_eq = (V/g) chi_R_dot - (V^2/g) m'(y) sin(chi_E).
-        u_eq = (v / G_MPS2) * chi_r_dot - (v * v / G_MPS2) * self._dm_dy(y) * math.sin(chi_e)
+        u_eq = (v / G_MPS2) * chi_r_dot - (v * v / G_MPS2) * dm_dy * math.sin(chi_e)
         # Switching term with boundary layer s / (|s| + eps), (3.10) / corrected (3.33).
         u = u_eq - k * (s / (abs(s) + eps))
         # phi_ref = arctan(u), bounded to +-phi_max (3.20)
@@ -220,6 +225,11 @@ class SigmaPLaw(_FOSMCLaw):
         p = self.params
         # d/dy alpha2 erf(beta2 y) = 2 alpha2 beta2 exp(-beta2^2 y^2) / sqrt(pi), (3.6)/(3.51)
         return 2.0 * p.alpha2 * p.beta2 * math.exp(-((p.beta2 * y_m) ** 2)) / _SQRT_PI
+
+    def _m_and_slope(self, y_m: float) -> tuple[float, float]:
+        p = self.params
+        a, b = p.alpha2, p.beta2
+        return a * math.erf(b * y_m), 2.0 * a * b * math.exp(-((b * y_m) ** 2)) / _SQRT_PI
 
     def _k_eps_phimax(self) -> tuple[float, float, float]:
         return self.params.k_p, self.params.eps_p, self.params.phi_max_rad

@@ -339,10 +339,15 @@ def frame(rows: Sequence[Sequence[float]]) -> pd.DataFrame:
     import pandas as pd  # only where a frame is built (imports cost 0.3 s per process)
 
     arr = np.array(rows, dtype=float) if len(rows) else np.empty((0, len(NAMES)))
-    df = pd.DataFrame(arr, columns=list(NAMES))
-    for name in INT_COLUMNS:
-        df[name] = df[name].astype("int64")
-    return df
+    # one array per column (a dict of columns builds the frame about 10x faster than a 2-D
+    # array followed by dtype changes; the values are the same)
+    return pd.DataFrame(
+        {
+            name: (arr[:, i].astype("int64") if name in INT_COLUMNS else arr[:, i])
+            for i, name in enumerate(NAMES)
+        },
+        copy=False,
+    )
 
 
 def csv_text(df: pd.DataFrame) -> str:

@@ -532,8 +532,22 @@ class Plant:
         """Truth state now as a plain tuple in :data:`TRUTH_FIELDS` order (the fields of
         :class:`PlantState` after ``t_s``): the loop's one read per step. psi_rad and
         course_rad are wrapped to (-pi, pi]."""
-        (lat, lon, h_ft, vn, ve, vd, vt, phi, theta, psi, p, q, r, alpha, beta, da, de, dr,
-         thr, rpm, wn, we, wd) = [g() for g in self._truth_getters]  # fmt: skip
+        # the 23 property reads, unrolled (a comprehension adds a frame per call)
+        (g_lat, g_lon, g_h, g_vn, g_ve, g_vd, g_vt, g_phi, g_theta, g_psi, g_p, g_q, g_r,
+         g_alpha, g_beta, g_da, g_de, g_dr, g_thr, g_rpm, g_wn, g_we,
+         g_wd) = self._truth_getters  # fmt: skip
+        lat, lon, h_ft, vn, ve, vd, vt = g_lat(), g_lon(), g_h(), g_vn(), g_ve(), g_vd(), g_vt()
+        phi, theta, psi, p, q, r = g_phi(), g_theta(), g_psi(), g_p(), g_q(), g_r()
+        alpha, beta, da, de, dr, thr, rpm = (
+            g_alpha(),
+            g_beta(),
+            g_da(),
+            g_de(),
+            g_dr(),
+            g_thr(),
+            g_rpm(),
+        )
+        wn, we, wd = g_wn(), g_we(), g_wd()
         alt = h_ft * FT - self._home_alt_m
         vn *= FT
         ve *= FT
