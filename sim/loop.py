@@ -28,7 +28,6 @@ from guidance.base import GuidanceInput, GuidanceOutput
 from guidance.path import PathOutput
 from sim.chain import CONSUME, MEASURE, Chain
 from sim.log import row_function
-from sim.metrics import Metrics, compute
 from sim.plant import TRUTH_FIELDS
 from sim.sensors import (
     AhrsMeasurement,
@@ -42,6 +41,7 @@ if TYPE_CHECKING:
     import pandas as pd
 
     from sim.context import RunContext
+    from sim.metrics import Metrics
     from sim.scenario import Scenario
 
 STALL_MARGIN = 0.85
@@ -197,7 +197,8 @@ def fly(
     stall_limit = STALL_MARGIN * stall_v
     stall_timer = 0.0
     sw = plant.applied_wind_ned()  # the wind set for the previous step (the trim's at k = 0)
-    nan = math.nan
+    consume, measure = CONSUME, MEASURE
+    max_bank, stall_persist = MAX_BANK_RAD, STALL_PERSIST_S
     ah = gp = ba = pi = pout = ginp = gout = None
     status, reason = "completed", "duration reached"
     k = 0
@@ -218,13 +219,13 @@ def fly(
                 raise Divergence(_non_finite_reason(t))
             if alt <= 0.0:
                 raise Divergence(f"ground impact at t = {t:.2f} s")
-            if abs(phi) > MAX_BANK_RAD:
+            if abs(phi) > max_bank:
                 raise Divergence(
                     f"loss of control at t = {t:.2f} s: |bank| = {math.degrees(abs(phi)):.0f} deg"
                 )
             if vt < stall_limit or alpha > alpha_stall:
                 stall_timer += dt
-                if stall_timer >= STALL_PERSIST_S:
+                if stall_timer >= stall_persist:
                     raise Divergence(
                         f"stall at t = {t:.2f} s: airspeed {vt:.1f} m/s, "
                         f"alpha {math.degrees(alpha):.1f} deg"
@@ -294,27 +295,25 @@ def fly(
                 for _ in range(n_run):
                     fdm_run()
                 x = step + offset
-                if read:
+                if read:  # (without a read, no sensor below uses the values it is handed)
                     (n, e, _, alt, vn, ve, vd, _, _, vt, phi, th, psi, p, q, r, *_) = read_truth()
-                else:
-                    n = e = alt = vn = ve = vd = vt = phi = th = psi = p = q = r = nan
-                if ev_ahrs == CONSUME:
+                if ev_ahrs == consume:
                     ahrs_consume()
-                elif ev_ahrs == MEASURE:
+                elif ev_ahrs == measure:
                     ah = ahrs_measure(x, phi, th, psi, p, q, r, vn, ve, vd)
                 if ev_push:
                     gps_push(x, n, e, alt, vn, ve)
-                if ev_gps == CONSUME:
+                if ev_gps == consume:
                     gps_consume()
-                elif ev_gps == MEASURE:
+                elif ev_gps == measure:
                     gp = gps_measure(x, n, e, alt, vn, ve)
-                if ev_baro == CONSUME:
+                if ev_baro == consume:
                     baro_consume()
-                elif ev_baro == MEASURE:
+                elif ev_baro == measure:
                     ba = baro_measure(x, alt, vd)
-                if ev_pitot == CONSUME:
+                if ev_pitot == consume:
                     pitot_consume()
-                elif ev_pitot == MEASURE:
+                elif ev_pitot == measure:
                     pi = pitot_measure(x, vt)
             for _ in range(tail):
                 fdm_run()
@@ -390,6 +389,7 @@ def run(
     chain.wind.configure(plant)
     flight = fly(chain, plant, n_steps, progress=progress, stop=stop, commands=commands)
     from sim.log import frame
+    from sim.metrics import compute  # pandas: only where a log frame is built
 
     df = frame(flight.rows)
     return RunResult(

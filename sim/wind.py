@@ -291,21 +291,32 @@ class WindField:
         ones set are not re-sent."""
         if self._shear is None:
             mean = self._mean0
+            if self._last_mean is None:
+                plant.set_steady_wind_ned(*mean)
+                self._last_mean = mean
         else:  # mean_wind_ned(params, altitude_m), with cos/sin of the direction cached
             v = self._speed + self._shear.gradient_mps_per_m * (
                 altitude_m - self._shear.reference_altitude_m
             )
             v = max(0.0, v)
             mean = (-v * self._cos_from, -v * self._sin_from, 0.0)
-        if mean != self._last_mean:
-            plant.set_steady_wind_ned(*mean)
-            self._last_mean = mean
-        gust = gust_ned(self.params, t_s) if self._has_gusts else (0.0, 0.0, 0.0)
-        if self.dryden is not None:
-            tn, te, td = self.dryden.step(dt_s, altitude_m, airspeed_mps, self._dir_to)
-            gust = (gust[0] + tn, gust[1] + te, gust[2] + td)
-        if gust != self._last_gust:
+            if mean != self._last_mean:
+                plant.set_steady_wind_ned(*mean)
+                self._last_mean = mean
+        dryden = self.dryden
+        if dryden is not None:  # the gust changes every step: set it (no comparison)
+            tn, te, td = dryden.step(dt_s, altitude_m, airspeed_mps, self._dir_to)
+            if self._has_gusts:
+                gn, ge, gd = gust_ned(self.params, t_s)
+                gust = (gn + tn, ge + te, gd + td)
+            else:
+                gust = (0.0 + tn, 0.0 + te, 0.0 + td)
             plant.set_gust_ned(*gust)
             self._last_gust = gust
+        else:
+            gust = gust_ned(self.params, t_s) if self._has_gusts else (0.0, 0.0, 0.0)
+            if gust != self._last_gust:
+                plant.set_gust_ned(*gust)
+                self._last_gust = gust
         self.last_set = (mean[0] + gust[0], mean[1] + gust[1], mean[2] + gust[2])
         return self.last_set

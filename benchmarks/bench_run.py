@@ -1,0 +1,134 @@
+"""Per-run fixed overhead of a run (not a test): what a sweep worker pays besides the loop.
+
+Measured in one process, medians of ``--repeat`` interleaved rounds, milliseconds:
+
+* imports: a fresh ``python -c "import sim.loop"`` (and ``import sim.scenario``, the schema),
+  in subprocesses, against a bare ``python -c pass``;
+* model load (``Plant()``), trim cold (Newton solve + the state established on a fresh model),
+  trim warm (a :class:`sim.context.RunContext` that has the solution: the established state
+  only), chain build;
+* the wrap-up of a 60 s loiter: log frame, metrics, CSV text (ours and pandas' ``to_csv``: the
+  same bytes), figures (``analysis.plots.save_figures``);
+* the loop of the same run, for scale: the fixed cost in a worker (load + warm trim + chain)
+  as a share of it (goal: < 10 %).
+
+``--trim-only`` times ``Plant().reset(InitialConditions())`` alone, which the code before and
+after the trim's rework both have (PYTHONPATH at an older checkout gives its figure).
+
+    python benchmarks/bench_run.py [--repeat 7] [--duration 60] [--trim-only]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _ms(fn, repeat: int) -> float:
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t0)
+    return 1e3 * statistics.median(out)
+
+
+def _subprocess_ms(code: str, repeat: int) -> float:
+    def go() -> None:
+        subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
+
+    return _ms(go, repeat)
+
+
+def trim_only(repeat: int) -> None:
+    from sim.plant import InitialConditions, Plant
+
+    def cold() -> None:
+        Plant().reset(InitialConditions())
+
+    cold()
+    print(f"trim (Plant() + reset, calm, 33 m/s): {_ms(cold, repeat):7.1f} ms (median of {repeat})")
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--trim-only", action="store_true")
+    args = ap.parse_args(argv)
+    if args.trim_only:
+        trim_only(args.repeat)
+        return
+    r = args.repeat
+    base = _subprocess_ms("pass", r)
+    imp_loop = _subprocess_ms("import sim.loop", r) - base
+    imp_scen = _subprocess_ms("import sim.scenario", r) - base
+    imp_all = _subprocess_ms("import sim.loop, sim.scenario, pandas, analysis.plots", r) - base
+
+    from analysis.plots import save_figures
+    from sim.chain import Chain
+    from sim.context import RunContext
+    from sim.log import csv_text, frame
+    from sim.loop import check_run_inputs, fly
+    from sim.metrics import compute
+    from sim.plant import Plant
+    from sim.scenario import load_scenario
+
+    sc = load_scenario(ROOT / "scenarios" / "loiter.yaml")
+    seed, n_steps = check_run_inputs(sc, None, args.duration)
+    warm = RunContext()
+    warm.trimmed_plant(sc)
+    parts: dict[str, list[float]] = {}
+
+    def add(name: str, ms: float) -> None:
+        parts.setdefault(name, []).append(ms)
+
+    for _ in range(r):
+        add("model load (Plant())", _ms(lambda: Plant(params=sc.plant_params()), 1))
+        add("trim cold (load + solve + establish)", _ms(lambda: RunContext().trimmed_plant(sc), 1))
+        add("trim warm (load + establish)", _ms(lambda: warm.trimmed_plant(sc), 1))
+        plant, trim = warm.trimmed_plant(sc)
+        t0 = time.perf_counter()
+        chain = Chain(sc, trim, seed)
+        chain.wind.configure(plant)
+        add("chain build", 1e3 * (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        flight = fly(chain, plant, n_steps)
+        add(f"loop ({args.duration:g} s)", 1e3 * (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        df = frame(flight.rows)
+        add("log frame", 1e3 * (time.perf_counter() - t0))
+        add("metrics", _ms(lambda df=df: compute(df, completed=True), 1))
+        add("CSV text (ours)", _ms(lambda df=df: csv_text(df), 1))
+        add(
+            "CSV text (pandas to_csv)",
+            _ms(lambda df=df: df.to_csv(index=False, float_format="%.10g", na_rep=""), 1),
+        )
+        with tempfile.TemporaryDirectory() as tmp:
+            add(
+                "figures (save_figures)", _ms(lambda df=df, tmp=tmp: save_figures(df, Path(tmp)), 1)
+            )
+    med = {k: statistics.median(v) for k, v in parts.items()}
+    print(f"per-run overhead, loiter {args.duration:g} s, medians of {r} rounds (ms)")
+    print(f"  imports (fresh process): sim.loop {imp_loop:.0f}, sim.scenario {imp_scen:.0f}, "
+          f"with pandas and plots {imp_all:.0f} (python -c pass {base:.0f})")  # fmt: skip
+    for k, v in med.items():
+        print(f"  {k:40s} {v:8.1f}")
+    fixed = med["trim warm (load + establish)"] + med["chain build"]
+    loop = med[f"loop ({args.duration:g} s)"]
+    print(
+        f"  fixed cost in a warm worker (load + establish + chain) = {fixed:.1f} ms = "
+        f"{100 * fixed / loop:.1f} % of the loop (goal < 10 %); with frame and metrics "
+        f"{100 * (fixed + med['log frame'] + med['metrics']) / loop:.1f} %"
+    )
+
+
+if __name__ == "__main__":
+    main()
