@@ -688,9 +688,17 @@ class Plant:
         """
         self._freeze(frozen)
 
-    def settle(self, max_frames: int = 4000, chunk: int = 40) -> None:
-        """With integration frozen: run frames until the servos and the rpm are steady."""
-        self._settle(max_frames, chunk)
+    def settle(
+        self,
+        max_frames: int = 4000,
+        chunk: int = 40,
+        min_frames: int = 200,
+        servo_tol_rad: float = 1e-13,
+        rpm_tol: float = 1e-7,
+    ) -> int:
+        """With integration frozen: run frames until the servos and the rpm are steady
+        (see ``_settle``); returns the frames run."""
+        return self._settle(max_frames, chunk, min_frames, servo_tol_rad, rpm_tol)
 
     def set_initial_state(
         self,
@@ -786,8 +794,18 @@ class Plant:
         self._r_m, self._r_n = _radii(self._home_lat_rad)
         self._cos_lat0 = math.cos(self._home_lat_rad)
 
-    def _settle(self, max_frames: int = 4000, chunk: int = 40) -> None:
-        """Run frames with integration frozen until servos and propeller rpm are steady."""
+    def _settle(
+        self,
+        max_frames: int = 4000,
+        chunk: int = 40,
+        min_frames: int = 200,
+        servo_tol_rad: float = 1e-13,
+        rpm_tol: float = 1e-7,
+    ) -> int:
+        """Run frames with integration frozen until servos and propeller rpm are steady: the
+        servo input-output difference below ``servo_tol_rad`` and the rpm changing by less
+        than ``rpm_tol`` (relative) over a ``chunk``, after at least ``min_frames``. Returns
+        the frames run."""
         run = self._fdm.run
         last = self._n_rpm.get_double_value()
         done = 0
@@ -797,9 +815,11 @@ class Plant:
             done += chunk
             rpm = self._n_rpm.get_double_value()
             err = max(abs(i.get_double_value() - o.get_double_value()) for i, o in self._n_servo)
-            if abs(rpm - last) < 1e-7 * max(1.0, rpm) and err < 1e-13 and done >= 200:
-                return
+            if abs(rpm - last) < rpm_tol * max(1.0, rpm) and err < servo_tol_rad:
+                if done >= min_frames:
+                    return done
             last = rpm
+        return done
 
     def reset(
         self,

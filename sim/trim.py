@@ -94,14 +94,28 @@ def positions_to_commands(x: Sequence[float]) -> tuple[float, float, float, floa
 
 
 def _residual(
-    plant: Plant, ic: InitialConditions, x: Sequence[float], wind_ned: tuple[float, float, float]
+    plant: Plant,
+    ic: InitialConditions,
+    x: Sequence[float],
+    wind_ned: tuple[float, float, float],
+    loose: bool = False,
 ) -> np.ndarray:
-    """The six body accelerations (SI) with the unknowns ``x`` set and servos, rpm settled."""
+    """The six body accelerations (SI) with the unknowns ``x`` set and servos, rpm settled
+    (``loose``: settled to what a Jacobian column needs, see :data:`JACOBIAN_SETTLE`)."""
     plant.set_initial_state(ic, x[0], x[1], 0.0, wind_ned)
     # unclipped throttle on purpose: the Newton iterate may leave 0..1 before the check
     plant.set_commands(*positions_to_commands(x))
-    plant.settle()
+    if loose:
+        plant.settle(**JACOBIAN_SETTLE)
+    else:
+        plant.settle()
     return np.array(plant.accelerations())
+
+
+JACOBIAN_SETTLE = {"min_frames": 40, "servo_tol_rad": 1e-10, "rpm_tol": 1e-6}
+"""Settling of a Jacobian column: a step of 1e-4 from a settled state, the servos to 1e-10 rad
+and the rpm to 1e-6 (the column is then good to about 1e-5 relative, which only changes how
+fast the iteration converges, not where: every accepted iterate is settled fully)."""
 
 
 _NAMES = ("alpha", "bank", "throttle", "elevator", "aileron", "rudder")
@@ -132,7 +146,7 @@ def _jacobian(
     for j in range(6):
         xp = x.copy()
         xp[j] += _STEP
-        jac[:, j] = (_residual(plant, ic, xp, wind_ned) - r) / _STEP
+        jac[:, j] = (_residual(plant, ic, xp, wind_ned, loose=True) - r) / _STEP
     dead = [_NAMES[j] for j in range(6) if not np.any(np.abs(jac[:, j]) > 1e-4)]
     if dead:
         raise TrimFailure(
