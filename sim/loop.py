@@ -362,8 +362,8 @@ def run(
     seed: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     duration_s: float | None = None,
-    *,
     stop: Callable[[], bool] | None = None,
+    *,
     context: RunContext | None = None,
     commands: CommandSource | None = None,
 ) -> RunResult:

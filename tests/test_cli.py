@@ -74,7 +74,7 @@ def test_sensor_rates_visible_in_log(tmp_path):
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "yak54sim.run", *args],
+        [sys.executable, "-m", "yak54sim", "run", *args],
         capture_output=True,
         text=True,
         cwd=ROOT,
@@ -124,14 +124,15 @@ def test_missing_file_and_bad_set(tmp_path):
 
 
 def test_diverging_run_keeps_log_and_states_reason(tmp_path):
-    # A pitch loop with the wrong sign: the aircraft departs and the run must say why.
+    # The elevator held at 20-25 deg trailing edge down (nose-down; a pitch gain of the wrong
+    # sign is now bad input): the aircraft dives and the run must say why.
     out = tmp_path / "div"
     proc = _cli(
         str(LOITER),
         "--set",
-        "autopilot.altitude.kp_theta=-4",
+        "autopilot.altitude.elevator_min_deg=20",
         "--set",
-        "autopilot.altitude.ki_theta_ps=0",
+        "autopilot.altitude.elevator_max_deg=25",
         "--duration",
         "120",
         "--no-plots",
@@ -220,7 +221,10 @@ def test_crash_in_flight_keeps_the_log_and_says_where(tmp_path, monkeypatch):
     out = tmp_path / "crash"
     (out).mkdir()
     (out / "ground_track.png").write_bytes(b"stale")
-    code = main([str(LOITER), "--duration", "10", "--no-plots", "--out", str(out), "--quiet"])
+    (out / "summary.json").write_text("{}")  # an earlier run folder, replaced with --force
+    code = main(
+        [str(LOITER), "--duration", "10", "--no-plots", "--out", str(out), "--quiet", "--force"]
+    )
     assert code == 1
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "crashed" and "KeyError" in summary["reason"]

@@ -40,7 +40,7 @@ def test_a_12_mps_wind_from_any_direction_keeps_airspeed_and_sideslip(from_deg):
     res = run(sc, duration_s=5.0)
     assert res.status == "completed"
     df = res.log
-    v_ref = sc.autopilot.airspeed_ref_mps
+    v_ref = sc.references()[1]
     assert np.max(np.abs(df["true_airspeed_mps"] - v_ref)) < 1.0
     assert np.max(np.abs(df["true_beta_rad"])) < math.radians(2.0)
     # the first row: the trimmed start itself

@@ -12,7 +12,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import FAILED, OK, OUTPUT_ERROR
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 PAGES: dict[str, str] = {
     "docs/scenarios.md": "sim.scenario:schema_markdown",
     "docs/log-format.md": "sim.log:markdown_doc",
+    "docs/summary-format.md": "yak54sim.run:summary_markdown",
 }
 """Generated page -> ``module:function`` returning its text."""
 
