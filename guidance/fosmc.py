@@ -44,11 +44,11 @@ from core.constants import G_MPS2
 from core.params import param, validate
 from guidance.base import (
     ENVELOPE,
+    NAN,
     GuidanceInput,
     GuidanceOutput,
+    new_output,
     phi_max_param,
-    sat,
-    smooth_sign,
     v_max_param,
     v_min_param,
     v_uncertainty_param,
@@ -56,6 +56,9 @@ from guidance.base import (
 )
 
 _SQRT_PI = math.sqrt(math.pi)
+_TWO_PI = 2.0 * math.pi
+_isfinite = math.isfinite
+_remainder = math.remainder
 
 
 class _FOSMCLaw:
@@ -72,6 +75,10 @@ class _FOSMCLaw:
 
     def _k_eps_phimax(self) -> tuple[float, float, float]:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    def _m_and_slope(self, y_m: float) -> tuple[float, float]:
+        """(m(y), m'(y)) in one call (the laws' hot path); subclasses may fuse the two."""
+        return self._m(y_m), self._dm_dy(y_m)
 
     # --- common interface -------------------------------------------------------------------
     def reset(self) -> None:
@@ -90,19 +97,20 @@ class _FOSMCLaw:
 
         The roll angle of the input is not used (model (2.50) assumes phi = phi_ref).
         """
-        inp.check_finite(self.name)
+        y, chi_e, phi, v, chi_r_dot, curvature, dt = inp
+        if not (_isfinite(y + chi_e + phi + v + chi_r_dot + curvature + dt) and v > 0 and dt > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         k, eps, phi_max = self._k_eps_phimax()
-        v = inp.v_mps
-        s = self.sigma(inp.y_m, inp.chi_e_rad)
+        m, dm_dy = self._m_and_slope(y)
+        s = _remainder(chi_e + m, _TWO_PI)  # sigma (wrap_sliding)
         # Equivalent control (3.7) / (3.30) / eq. (A) of docs/equations.md for sigma_z:
         # u_eq = (V/g) chi_R_dot - (V^2/g) m'(y) sin(chi_E).
-        u_eq = (v / G_MPS2) * inp.chi_r_dot_radps - (v * v / G_MPS2) * self._dm_dy(
-            inp.y_m
-        ) * math.sin(inp.chi_e_rad)
-        # Switching term with boundary layer, (3.10) / corrected (3.33).
-        u = u_eq - k * smooth_sign(s, eps)
-        phi_ref = sat(math.atan(u), phi_max)  # phi_ref = arctan(u), bounded to +-phi_max (3.20)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, u=u)
+        u_eq = (v / G_MPS2) * chi_r_dot - (v * v / G_MPS2) * dm_dy * math.sin(chi_e)
+        # Switching term with boundary layer s / (|s| + eps), (3.10) / corrected (3.33).
+        u = u_eq - k * (s / (abs(s) + eps))
+        # phi_ref = arctan(u), bounded to +-phi_max (3.20)
+        phi_ref = max(-phi_max, min(phi_max, math.atan(u)))
+        return new_output(GuidanceOutput, (phi_ref, s, NAN, NAN, u))
 
 
 class SigmaZLaw(_FOSMCLaw):
@@ -212,6 +220,11 @@ class SigmaPLaw(_FOSMCLaw):
         p = self.params
         # d/dy alpha2 erf(beta2 y) = 2 alpha2 beta2 exp(-beta2^2 y^2) / sqrt(pi), (3.6)/(3.51)
         return 2.0 * p.alpha2 * p.beta2 * math.exp(-((p.beta2 * y_m) ** 2)) / _SQRT_PI
+
+    def _m_and_slope(self, y_m: float) -> tuple[float, float]:
+        p = self.params
+        a, b = p.alpha2, p.beta2
+        return a * math.erf(b * y_m), 2.0 * a * b * math.exp(-((b * y_m) ** 2)) / _SQRT_PI
 
     def _k_eps_phimax(self) -> tuple[float, float, float]:
         return self.params.k_p, self.params.eps_p, self.params.phi_max_rad

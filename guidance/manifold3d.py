@@ -48,8 +48,10 @@ from core.constants import G_MPS2
 from core.params import param, validate
 from guidance.base import (
     ENVELOPE,
+    NAN,
     GuidanceInput,
     GuidanceOutput,
+    new_output,
     phi_max_param,
     sat,
     smooth_sign,
@@ -58,6 +60,8 @@ from guidance.base import (
     v_uncertainty_param,
     wrap_sliding,
 )
+
+_isfinite = math.isfinite
 
 _FEEDFORWARD_MODES = ("manifold", "thesis", "none")
 
@@ -154,7 +158,8 @@ class Manifold3DLaw:
 
     def command(self, inp: GuidanceInput) -> GuidanceOutput:
         """One step: roll error phi_E and bounded phi_ref = phi + phi_E (rad)."""
-        inp.check_finite(self.name)
+        if not (_isfinite(sum(inp)) and inp.v_mps > 0 and inp.dt_s > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         p = self.params
         v = inp.v_mps
         phi = inp.phi_rad
@@ -172,4 +177,4 @@ class Manifold3DLaw:
         if abs(phi) >= p.phi_max_rad and phi_e * phi > 0.0:
             phi_e = 0.0
         phi_ref = sat(phi + phi_e, p.phi_max_rad)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, phi_e_rad=phi_ref - phi, u=raw)
+        return new_output(GuidanceOutput, (phi_ref, s, NAN, phi_ref - phi, raw))

@@ -43,12 +43,15 @@ Pure Python + math: no simulator, file or plotting import.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from core.angles import wrap_pi
 from guidance.base import GuidanceInput
 
 _TWO_PI = 2.0 * math.pi
+_PI = math.pi
+_isfinite = math.isfinite
 V_FLOOR_MPS = 1.0
 """Lowest ground speed (m/s) a law is given (see PathOutput.guidance_input)."""
 _EPS_ANGLE = 1e-9
@@ -103,9 +106,10 @@ class MissionChange:
     mission: Mission
 
 
-@dataclass(frozen=True)
-class PathOutput:
-    """Path-manager output at one step (SI, radians; sign conventions of guidance.base)."""
+class PathOutput(NamedTuple):
+    """Path-manager output at one step (SI, radians; sign conventions of guidance.base).
+
+    A typed, immutable record (``NamedTuple``, cheap to build at the guidance rate)."""
 
     y_m: float
     chi_r_rad: float
@@ -123,15 +127,23 @@ class PathOutput:
 
         The ground speed handed on is floored at ``V_FLOOR_MPS``: every law divides by V, and a
         stationary GPS fix (or a headwind equal to the airspeed) must not stop guidance."""
-        return GuidanceInput(
-            y_m=self.y_m,
-            chi_e_rad=self.chi_e_rad,
-            phi_rad=phi_rad,
-            v_mps=max(self.v_mps, V_FLOOR_MPS),
-            chi_r_dot_radps=self.chi_r_dot_radps,
-            curvature_1pm=self.curvature_1pm,
-            dt_s=dt_s,
+        v = self[5]
+        return _new_tuple(
+            GuidanceInput,
+            (
+                self[0],  # y_m
+                self[3],  # chi_e_rad
+                phi_rad,
+                V_FLOOR_MPS if V_FLOOR_MPS > v else v,  # max(v, V_FLOOR_MPS), NaN kept
+                self[2],  # chi_r_dot_radps
+                self[4],  # curvature_1pm
+                dt_s,
+            ),
         )
+
+
+_new_tuple = tuple.__new__
+"""Builds a NamedTuple from all its fields without its Python-level ``__new__`` (same record)."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -144,6 +156,12 @@ class _Line:
     q: tuple[float, float]  # unit direction
     end: tuple[float, float] | None  # switch point (P1 of the next corner); None: never switch
     leg: int
+    chi_r: float = field(init=False, repr=False, compare=False)  # atan2(q_e, q_n), cached
+    right: tuple[float, float] = field(init=False, repr=False, compare=False)  # _right(q)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "chi_r", math.atan2(self.q[1], self.q[0]))
+        object.__setattr__(self, "right", _right(self.q))
 
 
 @dataclass(frozen=True)
@@ -380,9 +398,9 @@ def _line_geometry(
 ) -> tuple[float, float, float, float, bool]:
     """y, chi_R, curvature, distance to switch, switch passed?"""
     dn, de = north - seg.start[0], east - seg.start[1]
-    rn = _right(seg.q)
+    rn = seg.right
     y = dn * rn[0] + de * rn[1]
-    chi_r = math.atan2(seg.q[1], seg.q[0])
+    chi_r = seg.chi_r
     if seg.end is None:
         return y, chi_r, 0.0, math.inf, False
     dist = (seg.end[0] - north) * seg.q[0] + (seg.end[1] - east) * seg.q[1]
@@ -520,15 +538,22 @@ class PathManager:
         """(y_m, chi_e_rad) of a position and ground velocity on the ACTIVE segment, without
         switching or scheduling: for logging the truth beside what guidance saw."""
         seg = self._plans[self._mission_index].segments[self._segment]
-        geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
-        y, chi_r, _, _, _ = geo(seg, north_m, east_m)
-        return y, wrap_pi(math.atan2(ve_mps, vn_mps) - chi_r)
+        if isinstance(seg, _Line):  # _line_geometry's y and chi_R, inline
+            rn = seg.right
+            y = (north_m - seg.start[0]) * rn[0] + (east_m - seg.start[1]) * rn[1]
+            chi_r = seg.chi_r
+        else:
+            y, chi_r, _, _, _ = _arc_geometry(seg, north_m, east_m)
+        chi_e = math.atan2(ve_mps, vn_mps) - chi_r
+        return y, (chi_e if -_PI < chi_e <= _PI else wrap_pi(chi_e))
 
     def update(
         self, north_m: float, east_m: float, vn_mps: float, ve_mps: float, t_s: float
     ) -> PathOutput:
         """Geometry of the current segment at position (m), ground velocity (m/s), time (s)."""
-        if not _finite(north_m, east_m, vn_mps, ve_mps, t_s):
+        if not _isfinite(north_m + east_m + vn_mps + ve_mps + t_s) and not _finite(
+            north_m, east_m, vn_mps, ve_mps, t_s
+        ):
             raise ValueError(
                 f"PathManager.update: non-finite input north_m={north_m!r}, east_m={east_m!r}, "
                 f"vn_mps={vn_mps!r}, ve_mps={ve_mps!r}, t_s={t_s!r}"
@@ -541,8 +566,10 @@ class PathManager:
             self._segment = 0
         plan = self._plans[self._mission_index]
         seg = plan.segments[self._segment]
-        geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
-        y, chi_r, curvature, dist, passed = geo(seg, north_m, east_m)
+        is_line = isinstance(seg, _Line)
+        y, chi_r, curvature, dist, passed = (_line_geometry if is_line else _arc_geometry)(
+            seg, north_m, east_m
+        )
         v = math.hypot(vn_mps, ve_mps)
         if passed or dist <= self.switch_lead_s * v:
             nxt = self._segment + 1
@@ -551,18 +578,26 @@ class PathManager:
             if nxt != self._segment:
                 self._segment = nxt
                 seg = plan.segments[nxt]
-                geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
+                is_line = isinstance(seg, _Line)
+                geo = _line_geometry if is_line else _arc_geometry
                 y, chi_r, curvature, dist, _ = geo(seg, north_m, east_m)
         chi = math.atan2(ve_mps, vn_mps) if v > 0.0 else chi_r
-        return PathOutput(
-            y_m=y,
-            chi_r_rad=wrap_pi(chi_r),
-            chi_r_dot_radps=curvature * v,  # +-V/R on arcs, 0 on lines (2.50)
-            chi_e_rad=wrap_pi(chi - chi_r),
-            curvature_1pm=curvature,
-            v_mps=v,
-            leg_index=seg.leg,
-            segment="line" if isinstance(seg, _Line) else "arc",
-            dist_to_switch_m=max(dist, 0.0),
-            mission_index=self._mission_index,
+        chi_r_w = chi_r if -_PI < chi_r <= _PI else wrap_pi(chi_r)  # wrap_pi, in-range fast
+        chi_e = chi - chi_r
+        if not -_PI < chi_e <= _PI:
+            chi_e = wrap_pi(chi_e)
+        return _new_tuple(
+            PathOutput,
+            (
+                y,  # y_m
+                chi_r_w,  # chi_r_rad
+                curvature * v,  # chi_r_dot_radps: +-V/R on arcs, 0 on lines (2.50)
+                chi_e,  # chi_e_rad
+                curvature,  # curvature_1pm
+                v,  # v_mps
+                seg.leg,  # leg_index
+                "line" if is_line else "arc",  # segment
+                max(dist, 0.0),  # dist_to_switch_m
+                self._mission_index,  # mission_index
+            ),
         )

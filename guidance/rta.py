@@ -29,8 +29,10 @@ from core.constants import G_MPS2
 from core.params import param, validate
 from guidance.base import (
     ENVELOPE,
+    NAN,
     GuidanceInput,
     GuidanceOutput,
+    new_output,
     phi_max_param,
     sat,
     smooth_sign,
@@ -38,6 +40,8 @@ from guidance.base import (
     v_min_param,
     wrap_sliding,
 )
+
+_isfinite = math.isfinite
 
 
 def rta_sigma(alpha: float, beta: float, y_m: float, chi_e_rad: float) -> float:
@@ -121,7 +125,8 @@ class RTALaw:
 
     def command(self, inp: GuidanceInput) -> GuidanceOutput:
         """One step of (4.19); returns phi_ref (rad) bounded to +-phi_max, s and s_dot."""
-        inp.check_finite(self.name)
+        if not (_isfinite(sum(inp)) and inp.v_mps > 0 and inp.dt_s > 0):
+            inp.check_finite(self.name)  # raises, naming the field
         p = self.params
         s = rta_sigma(p.alpha, p.beta, inp.y_m, inp.chi_e_rad)  # (4.5)
         s_dot = rta_sigma_dot(  # (4.8)
@@ -131,4 +136,4 @@ class RTALaw:
         if p.feedforward:
             u += math.atan(inp.v_mps * inp.chi_r_dot_radps / G_MPS2)  # (4.19) feed-forward
         phi_ref = sat(u, p.phi_max_rad)
-        return GuidanceOutput(phi_ref_rad=phi_ref, sigma=s, sigma_dot=s_dot, u=u)
+        return new_output(GuidanceOutput, (phi_ref, s, s_dot, NAN, u))

@@ -7,12 +7,13 @@ servo of Appendix A (eq. A.1) on every channel and a DLE-55 power curve. This mo
 * loads it from the project tree (never from the jsbsim wheel's bundled aircraft) with the
   physics rate set before loading, JSBSim's banner and console output silenced;
 * sets initial conditions relative to a home point (north/east/altitude, airspeed, course);
-* trims straight, wings-level flight with its own Newton solver on JSBSim's accelerations
-  (integration frozen, servos and propeller settled), because JSBSim's trim cannot see
-  through the servo dead zone and uses a 0.5 s propeller steady-state step (see
-  ``aircraft/yak54/README.md``);
-* steps the model, reads the truth state in SI and writes commands and wind through property
-  nodes looked up once.
+* trims straight, wings-level flight in ``reset`` with the Newton solver of :mod:`sim.trim`
+  (JSBSim's accelerations, integration frozen, servos and propeller settled: JSBSim's own trim
+  cannot see through the servo dead zone, see ``aircraft/yak54/README.md``); the figures
+  measured at trim are in :mod:`sim.measure`;
+* steps the model, reads the truth state in SI (:meth:`Plant.truth`, one read per loop step;
+  :meth:`Plant.state` as a frozen record) and writes commands and wind through property nodes
+  looked up once.
 
 Units: SI and radians everywhere; degrees only in the initial-condition latitude/longitude
 fields (``*_deg``). Wind vectors point where the air moves TO (JSBSim's convention).
@@ -25,16 +26,22 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import re
+import shutil
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass, fields
+from importlib import resources
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from core.constants import FT_M, G0_MPS2, KT_MPS, LBF_N, RAD_PER_DEG, SLUG_FT2_KGM2
+from sim.plant_params import PlantParams
+
+if TYPE_CHECKING:
+    from sim.trim import TrimResult, TrimSolution
 
 FT = FT_M
 DEG = RAD_PER_DEG
@@ -51,8 +58,6 @@ SERVO_TRAVEL_RAD = 50.0 * DEG
 """Servo travel (Appendix A, Table A.2)."""
 THROTTLE_SERVO_SPAN_RAD = 100.0 * DEG
 """Throttle 0..1 maps onto the servo's -50..+50 deg."""
-TRIM_MAX_ITERATIONS = 30
-"""Newton iterations of the trim (it converges in 5-6)."""
 
 # WGS-84, for the flat-earth north/east offsets from home.
 _WGS84_A = 6378137.0
@@ -102,30 +107,6 @@ class InitialConditions:
 
 
 @dataclass(frozen=True)
-class TrimResult:
-    """Straight, wings-level trim. Surface fields are COMMANDS (rad) that hold the trim.
-
-    The surface positions differ from these commands by the servo dead zone (0.1 deg toward
-    zero); ``set_controls(aileron_rad, elevator_rad, rudder_rad, throttle)`` with these values
-    continues the trimmed flight.
-    """
-
-    airspeed_mps: float
-    alpha_rad: float
-    theta_rad: float
-    elevator_rad: float
-    aileron_rad: float
-    rudder_rad: float
-    throttle: float
-    rpm: float
-    phi_rad: float = 0.0
-    """Bank of the trim: the side force Cy0 (section 4.4) is balanced by gravity, beta = 0."""
-    iterations: int = 0
-    residual: float = 0.0
-    """Largest |acceleration| left at the solution (m/s^2 or rad/s^2)."""
-
-
-@dataclass(frozen=True)
 class PlantState:
     """Truth state in SI (NED from home, rad, rad/s)."""
 
@@ -159,12 +140,107 @@ class PlantState:
 
 
 _STATE_FIELDS = tuple(f.name for f in fields(PlantState))
+TRUTH_FIELDS: tuple[str, ...] = _STATE_FIELDS[1:]
+"""Order of the values :meth:`Plant.truth` returns (the PlantState fields after ``t_s``)."""
 _new_object = object.__new__
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+_remainder = math.remainder
+_hypot = math.hypot
+_atan2 = math.atan2
 
 
 def default_aircraft_root() -> Path:
-    """The project's ``aircraft/`` folder (beside ``sim/``)."""
-    return Path(__file__).resolve().parent.parent / "aircraft"
+    """The packaged ``aircraft/`` folder (the ``aircraft`` data package, found with
+    importlib.resources: beside ``sim/`` in the source tree and in an installed wheel alike)."""
+    root = resources.files("aircraft")
+    path = Path(str(root))
+    if not (path / "yak54" / "yak54.xml").is_file():  # a zipped install: JSBSim needs files
+        raise ModelFileError(
+            f"the packaged aircraft model is not a folder on disk ({root}); install the "
+            "yak54sim package unzipped"
+        )
+    return path
+
+
+_RUNTIME_PROPERTIES = {
+    "cy0": "aero/cy0-offset",
+    "roll_damping_scale": "aero/scale/roll-damping",
+    "aileron_power_scale": "aero/scale/aileron-power",
+    "dihedral_scale": "aero/scale/dihedral",
+    "yaw_stability_scale": "aero/scale/yaw-stability",
+    "side_force_scale": "aero/scale/side-force",
+}
+"""PlantParams fields applied as run-time properties of the model."""
+_LOAD_TIME_FIELDS = frozenset(
+    {
+        "mass_scale",
+        "ixx_scale",
+        "iyy_scale",
+        "izz_scale",
+        "servo_delay_s",
+        "servo_bandwidth_scale",
+    }
+)
+"""PlantParams fields JSBSim reads once at load (applied to a copy of the model files)."""
+
+
+def _scale_element(text: str, pattern: str, factor: float, what: str) -> str:
+    """Multiply the number of every element matching ``pattern`` (regex with groups: opening
+    tag, number, closing tag) by ``factor``."""
+    rx = re.compile(pattern)
+    if not rx.search(text):
+        raise ModelFileError(f"model copy: no {what} to scale")
+    return rx.sub(lambda m: f"{m[1]}{float(m[2]) * factor!r}{m[3]}", text)
+
+
+def _set_element(text: str, pattern: str, value: float, what: str) -> str:
+    rx = re.compile(pattern)
+    if not rx.search(text):
+        raise ModelFileError(f"model copy: no {what} to set")
+    return rx.sub(lambda m: f"{m[1]}{float(value)!r}{m[3]}", text)
+
+
+def write_model_copy(root: Path, model: str, params: PlantParams, dest: Path) -> Path:
+    """Copy ``root/model`` under ``dest/aircraft`` with the load-time fields of ``params``
+    written into it; returns the copy's aircraft root. Only the values the fields name change:
+    empty weight, tank contents and capacity (``mass_scale``), ``<ixx>``/``<iyy>``/``<izz>``,
+    the servo's ``<delay>`` and the coefficients of its second-order filter (A.1)."""
+    out = dest / "aircraft"
+    shutil.copytree(root / model, out / model)
+    f = out / model / f"{model}.xml"
+    text = f.read_text(encoding="utf-8")
+    num = r"([-+0-9.eE]+)"
+    if params.mass_scale != 1.0:
+        for tag in ("emptywt", "contents", "capacity"):
+            text = _scale_element(
+                text, rf"(<{tag} unit=\"KG\">\s*){num}(\s*</{tag}>)", params.mass_scale, tag
+            )
+    for axis in ("ixx", "iyy", "izz"):
+        factor = getattr(params, f"{axis}_scale")
+        if factor != 1.0:
+            text = _scale_element(
+                text, rf"(<{axis} unit=\"KG\*M2\">\s*){num}(\s*</{axis}>)", factor, axis
+            )
+    f.write_text(text, encoding="utf-8")
+    nominal = PlantParams()
+    for sysfile in (out / model / "systems").glob("*.xml"):
+        text = sysfile.read_text(encoding="utf-8")
+        if "<second_order_filter" not in text:
+            continue
+        if params.servo_delay_s != nominal.servo_delay_s:
+            text = _set_element(
+                text,
+                rf"(<delay type=\"time\">\s*){num}(\s*</delay>)",
+                params.servo_delay_s,
+                "delay",
+            )
+        k = params.servo_bandwidth_scale
+        if k != 1.0:
+            for tag, power in (("c3", 2), ("c5", 1), ("c6", 2)):
+                text = _scale_element(text, rf"(<{tag}>\s*){num}(\s*</{tag}>)", k**power, tag)
+        sysfile.write_text(text, encoding="utf-8")
+    return out
 
 
 def dead_zone_inverse(position: float, half_width: float = SERVO_DEAD_ZONE_RAD) -> float:
@@ -221,11 +297,14 @@ class Plant:
         aircraft_root: Path | None = None,
         model: str = "yak54",
         cy0: float | None = None,
+        params: PlantParams | None = None,
     ) -> None:
-        """Load ``model`` from ``aircraft_root`` (default: the project's ``aircraft/``).
+        """Load ``model`` from ``aircraft_root`` (default: the packaged ``aircraft/``).
 
-        ``cy0`` overrides the model's side-force offset (``aero/cy0-offset``, thesis section
-        4.4: -0.013); ``None`` keeps the model's value.
+        ``params`` (:class:`sim.plant_params.PlantParams`) are the plant-uncertainty factors
+        (see :meth:`_apply_params`); ``None`` or the nominal record flies the model unchanged,
+        bit for bit. ``cy0`` overrides the side-force offset (``aero/cy0-offset``, thesis
+        section 4.4: -0.013) on top of ``params``; ``None`` keeps it.
         """
         if int(physics_hz) != physics_hz or physics_hz <= 0:
             raise ValueError(f"physics_hz={physics_hz!r} must be a positive integer")
@@ -250,6 +329,14 @@ class Plant:
 
         self._model_file = model_file
         self._cy0 = cy0
+        self.params = params if params is not None else PlantParams()
+        self._load_root = self.aircraft_root
+        self._copy: tempfile.TemporaryDirectory[str] | None = None
+        if _LOAD_TIME_FIELDS & set(self.params.changed()):
+            self._copy = tempfile.TemporaryDirectory(prefix="yak54sim-model-")
+            self._load_root = write_model_copy(
+                self.aircraft_root, model, self.params, Path(self._copy.name)
+            )
         self._fdm = None
         self._load()
         self._t0_s = 0.0
@@ -268,17 +355,19 @@ class Plant:
         self.alpha_stall_rad = ALPHA_STALL_RAD
         self.stall_speed_mps = self.stall_speed_at(650.0)
         self.last_trim: TrimResult | None = None
+        self.last_trim_solution: TrimSolution | None = None
 
     def _load(self) -> None:
         """Create a fresh FGFDMExec and load the model (dt set before loading)."""
         os.environ["JSBSIM_DEBUG"] = "0"
         import jsbsim  # the simulator side only; guidance/ and autopilot/ never import it
 
-        model_dir = self.aircraft_root / self.model
+        root = self._load_root
+        model_dir = root / self.model
         with _captured_output() as log:
-            fdm = jsbsim.FGFDMExec(str(self.aircraft_root.parent), None)
+            fdm = jsbsim.FGFDMExec(str(root.parent), None)
             fdm.set_debug_level(0)
-            fdm.set_aircraft_path(str(self.aircraft_root))
+            fdm.set_aircraft_path(str(root))
             fdm.set_engine_path(str(model_dir / "engine"))
             fdm.set_systems_path(str(model_dir / "systems"))
             fdm.set_dt(self.dt_s)  # before load_model: filter coefficients use dt at load
@@ -305,9 +394,27 @@ class Plant:
         fdm["simulation/integrator/rate/rotational"] = 3
         self._default_integrators = [fdm[name] for name in _INTEGRATORS]
         self._bind_nodes()
+        self._apply_params()
         if self._cy0 is not None:
             self._node("aero/cy0-offset").set_double_value(float(self._cy0))
         self._pristine = True
+
+    def _apply_params(self) -> None:
+        """Apply :attr:`params` to the loaded model, each field to the one quantity it names.
+
+        Run-time properties (only the fields that differ from nominal are written, so a
+        nominal record leaves the model's own values): ``cy0`` -> ``aero/cy0-offset``; the
+        derivative-group scales -> ``aero/scale/*``, factors of 1.0 in the aerodynamic
+        functions of yak54.xml (``roll_damping_scale`` on Cl_p, ``aileron_power_scale`` on
+        Cl_da, ``dihedral_scale`` on Cl_beta, ``yaw_stability_scale`` on Cn_beta,
+        ``side_force_scale`` on CY_beta). JSBSim reads the mass, the inertias and the servo
+        constants once at load: ``mass_scale`` (empty weight and fuel), ``ixx/iyy/izz_scale``,
+        ``servo_delay_s`` and ``servo_bandwidth_scale`` (natural frequency of (A.1): c3 = c6 =
+        729 k^2, c5 = 48 k) are written into a copy of the model (:func:`write_model_copy`)."""
+        changed = self.params.changed()
+        for name, prop in _RUNTIME_PROPERTIES.items():
+            if name in changed:
+                self._node(prop).set_double_value(float(changed[name]))
 
     # ----------------------------------------------------------------------------------------
     # property nodes
@@ -361,7 +468,6 @@ class Plant:
         ]
         self._n_rpm = n("propulsion/engine/propeller-rpm")
         state_names = (
-            "simulation/sim-time-sec",
             "position/lat-geod-rad",
             "position/long-gc-rad",
             "position/h-sl-ft",
@@ -386,8 +492,9 @@ class Plant:
             "atmosphere/total-wind-east-fps",
             "atmosphere/total-wind-down-fps",
         )
-        self._state_getters = tuple(n(name).get_double_value for name in state_names)
+        self._truth_getters = tuple(n(name).get_double_value for name in state_names)
         self._cmd_setters = tuple(node.set_double_value for node in self._n_cmd)
+        self._gust_setters = tuple(node.set_double_value for node in self._n_gust)
 
     # ----------------------------------------------------------------------------------------
     # basic API
@@ -421,51 +528,69 @@ class Plant:
         s[2](rudder_rad)
         s[3](min(1.0, max(0.0, throttle)))
 
-    def state(self) -> PlantState:
-        """Truth state (SI) now. psi_rad and course_rad are wrapped to (-pi, pi]."""
-        (t, lat, lon, h_ft, vn, ve, vd, vt, phi, theta, psi, p, q, r, alpha, beta, da, de, dr,
-         thr, rpm, wn, we, wd) = [g() for g in self._state_getters]  # fmt: skip
+    def truth(self) -> tuple[float, ...]:
+        """Truth state now as a plain tuple in :data:`TRUTH_FIELDS` order (the fields of
+        :class:`PlantState` after ``t_s``): the loop's one read per step. psi_rad and
+        course_rad are wrapped to (-pi, pi]."""
+        # the 23 property reads, unrolled (a comprehension adds a frame per call)
+        (g_lat, g_lon, g_h, g_vn, g_ve, g_vd, g_vt, g_phi, g_theta, g_psi, g_p, g_q, g_r,
+         g_alpha, g_beta, g_da, g_de, g_dr, g_thr, g_rpm, g_wn, g_we,
+         g_wd) = self._truth_getters  # fmt: skip
+        lat, lon, h_ft, vn, ve, vd, vt = g_lat(), g_lon(), g_h(), g_vn(), g_ve(), g_vd(), g_vt()
+        phi, theta, psi, p, q, r = g_phi(), g_theta(), g_psi(), g_p(), g_q(), g_r()
+        alpha, beta, da, de, dr, thr, rpm = (
+            g_alpha(),
+            g_beta(),
+            g_da(),
+            g_de(),
+            g_dr(),
+            g_thr(),
+            g_rpm(),
+        )
+        wn, we, wd = g_wn(), g_we(), g_wd()
         alt = h_ft * FT - self._home_alt_m
         vn *= FT
         ve *= FT
-        if psi > math.pi:
-            psi -= 2.0 * math.pi
+        if psi > _PI:
+            psi -= _TWO_PI
+        return (
+            (lat - self._home_lat_rad) * self._r_m,  # north_m
+            _remainder(lon - self._home_lon_rad, _TWO_PI) * self._r_n * self._cos_lat0,  # east_m
+            -alt,  # down_m
+            alt,  # altitude_m
+            vn,
+            ve,
+            vd * FT,
+            _hypot(vn, ve),  # ground_speed_mps
+            _atan2(ve, vn),  # course_rad
+            vt * FT,  # airspeed_mps
+            phi,
+            theta,
+            psi,
+            p,
+            q,
+            r,
+            alpha,
+            beta,
+            da,
+            de,
+            dr,
+            thr,
+            rpm,
+            wn * FT,
+            we * FT,
+            wd * FT,
+        )
+
+    def state(self) -> PlantState:
+        """Truth state (SI) now, as a frozen :class:`PlantState` (the values of
+        :meth:`truth` and the time since the reset). psi_rad and course_rad are wrapped to
+        (-pi, pi]."""
+        t = self._n_time.get_double_value() - self._t0_s
         # Fast construction of the frozen dataclass (its generated __init__ costs about 4 us
         # for 27 fields through object.__setattr__; this fills the instance dict directly).
         st = _new_object(PlantState)
-        st.__dict__.update(
-            {
-                "t_s": t - self._t0_s,
-                "north_m": (lat - self._home_lat_rad) * self._r_m,
-                "east_m": math.remainder(lon - self._home_lon_rad, 2.0 * math.pi)
-                * self._r_n
-                * self._cos_lat0,
-                "down_m": -alt,
-                "altitude_m": alt,
-                "vn_mps": vn,
-                "ve_mps": ve,
-                "vd_mps": vd * FT,
-                "ground_speed_mps": math.hypot(vn, ve),
-                "course_rad": math.atan2(ve, vn),
-                "airspeed_mps": vt * FT,
-                "phi_rad": phi,
-                "theta_rad": theta,
-                "psi_rad": psi,
-                "p_radps": p,
-                "q_radps": q,
-                "r_radps": r,
-                "alpha_rad": alpha,
-                "beta_rad": beta,
-                "aileron_rad": da,
-                "elevator_rad": de,
-                "rudder_rad": dr,
-                "throttle": thr,
-                "rpm": rpm,
-                "wind_n_mps": wn * FT,
-                "wind_e_mps": we * FT,
-                "wind_d_mps": wd * FT,
-            }
-        )
+        st.__dict__.update(zip(_STATE_FIELDS, (t, *self.truth()), strict=True))
         return st
 
     # ----------------------------------------------------------------------------------------
@@ -475,6 +600,15 @@ class Plant:
         """Steady wind vector (m/s), pointing where the air moves TO."""
         for node, v in zip(self._n_wind, (north_mps, east_mps, down_mps), strict=True):
             node.set_double_value(v / FT)
+
+    def applied_wind_ned(self) -> tuple[float, float, float]:
+        """Steady wind + gust now set on the model (m/s, NED, the vector the air moves TO):
+        what was set, without JSBSim's own turbulence."""
+        s = [
+            a.get_double_value() + b.get_double_value()
+            for a, b in zip(self._n_wind, self._n_gust, strict=True)
+        ]
+        return (s[0] * FT, s[1] * FT, s[2] * FT)
 
     def set_wind_from(self, speed_mps: float, from_rad: float) -> None:
         """Meteorological wind: ``speed_mps`` blowing FROM ``from_rad`` (rad from north)."""
@@ -521,8 +655,10 @@ class Plant:
 
     def set_gust_ned(self, north_mps: float, east_mps: float, down_mps: float) -> None:
         """Additive gust (m/s, NED, where the air moves TO) via ``atmosphere/gust-*-fps``."""
-        for node, v in zip(self._n_gust, (north_mps, east_mps, down_mps), strict=True):
-            node.set_double_value(v / FT)
+        g = self._gust_setters
+        g[0](north_mps / FT)
+        g[1](east_mps / FT)
+        g[2](down_mps / FT)
 
     def _clear_wind(self) -> None:
         self.set_steady_wind_ned(0.0, 0.0, 0.0)
@@ -552,9 +688,64 @@ class Plant:
         """
         self._freeze(frozen)
 
-    def settle(self) -> None:
-        """With integration frozen: run frames until the servos and the rpm are steady."""
-        self._settle()
+    def settle(
+        self,
+        max_frames: int = 4000,
+        chunk: int = 40,
+        min_frames: int = 200,
+        servo_tol_rad: float = 1e-13,
+        rpm_tol: float = 1e-7,
+    ) -> int:
+        """With integration frozen: run frames until the servos and the rpm are steady
+        (see ``_settle``); returns the frames run."""
+        return self._settle(max_frames, chunk, min_frames, servo_tol_rad, rpm_tol)
+
+    def set_initial_state(
+        self,
+        ic: InitialConditions,
+        alpha_rad: float,
+        phi_rad: float,
+        p_radps: float = 0.0,
+        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    ) -> None:
+        """JSBSim's initial conditions (``run_ic``) for flight in the air mass of the steady
+        ``wind_ned`` (m/s, TO): airspeed ``ic.airspeed_mps``, the given angle of attack and
+        bank, zero sideslip, level in the air, roll rate ``p_radps`` (q = r = 0), ground COURSE
+        ``ic.course_rad`` (the heading is what the wind triangle needs, :func:`air_mass_state`);
+        the atmosphere's steady wind is set to ``wind_ned``. Servo and engine states are kept
+        (the trim settles them)."""
+        self._set_ic(ic, alpha_rad, phi_rad, p_radps, wind_ned)
+
+    def set_commands(
+        self, aileron_rad: float, elevator_rad: float, rudder_rad: float, throttle: float
+    ) -> None:
+        """Servo commands as :meth:`set_controls`, the throttle NOT clipped to 0..1 (the trim's
+        Newton iterate may leave that range before its range check)."""
+        s = self._cmd_setters
+        s[0](aileron_rad)
+        s[1](elevator_rad)
+        s[2](rudder_rad)
+        s[3](throttle)
+
+    def accelerations(self) -> list[float]:
+        """JSBSim's body accelerations now: udot, vdot, wdot (m/s^2), pdot, qdot, rdot (rad/s^2)."""
+        a = [nd.get_double_value() for nd in self._n_acc]
+        return [a[0] * FT, a[1] * FT, a[2] * FT, a[3], a[4], a[5]]
+
+    @property
+    def rpm(self) -> float:
+        """Propeller speed now (rev/min)."""
+        return self._n_rpm.get_double_value()
+
+    @property
+    def psi_offset_rad(self) -> float:
+        """Course minus heading of the last initial state (rad): the heading is turned so that
+        the ground COURSE is the initial course (wind correction and alpha sin(phi))."""
+        return self._psi_offset_rad
+
+    def start_clock(self) -> None:
+        """Time zero of the run is now (``sim_time_s`` and ``state().t_s`` count from here)."""
+        self._t0_s = self._n_time.get_double_value()
 
     def _set_ic(
         self,
@@ -562,28 +753,39 @@ class Plant:
         alpha_rad: float,
         phi_rad: float,
         p_radps: float = 0.0,
-        psi_offset_rad: float = 0.0,
+        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> None:
         fdm = self._fdm
         lat0 = ic.home_lat_deg * DEG
         r_m, r_n = _radii(lat0)
         lat = lat0 + ic.north_m / r_m
         lon = ic.home_lon_deg * DEG + ic.east_m / (r_n * math.cos(lat0))
+        theta, psi, (vn, ve, vd) = air_mass_state(
+            ic.airspeed_mps, alpha_rad, phi_rad, ic.course_rad, wind_ned
+        )
+        wn, we, wd = wind_ned
+        # the air mass: JSBSim's IC wind, which run_ic copies into the atmosphere (the exact
+        # components are set again after run_ic)
+        fdm["ic/vw-mag-fps"] = math.hypot(wn, we) / FT
+        fdm["ic/vw-dir-deg"] = math.degrees(math.atan2(we, wn)) if (wn or we) else 0.0
         fdm["ic/lat-geod-rad"] = lat
         fdm["ic/long-gc-rad"] = lon
         fdm["ic/terrain-elevation-ft"] = ic.home_alt_msl_m / FT
         fdm["ic/h-sl-ft"] = (ic.home_alt_msl_m + ic.altitude_m) / FT
-        fdm["ic/psi-true-rad"] = (ic.course_rad - psi_offset_rad) % (2.0 * math.pi)
         fdm["ic/phi-rad"] = phi_rad
+        fdm["ic/theta-rad"] = theta
+        fdm["ic/psi-true-rad"] = psi % (2.0 * math.pi)
         fdm["ic/p-rad_sec"] = p_radps
         fdm["ic/q-rad_sec"] = 0.0
         fdm["ic/r-rad_sec"] = 0.0
-        fdm["ic/vt-fps"] = ic.airspeed_mps / FT
-        fdm["ic/gamma-rad"] = 0.0
-        fdm["ic/alpha-rad"] = alpha_rad
-        fdm["ic/beta-rad"] = 0.0
-        fdm["ic/vt-fps"] = ic.airspeed_mps / FT
+        # ground velocity last (JSBSim then keeps it and the attitude; alpha, beta and the
+        # airspeed follow from it and the wind)
+        fdm["ic/vn-fps"] = vn / FT
+        fdm["ic/ve-fps"] = ve / FT
+        fdm["ic/vd-fps"] = vd / FT
         fdm.run_ic()
+        self.set_steady_wind_ned(wn, we, wd)
+        self._psi_offset_rad = math.remainder(ic.course_rad - psi, 2.0 * math.pi)
 
     def _set_home(self, ic: InitialConditions) -> None:
         self._home_lat_rad = ic.home_lat_deg * DEG
@@ -592,8 +794,18 @@ class Plant:
         self._r_m, self._r_n = _radii(self._home_lat_rad)
         self._cos_lat0 = math.cos(self._home_lat_rad)
 
-    def _settle(self, max_frames: int = 4000, chunk: int = 40) -> None:
-        """Run frames with integration frozen until servos and propeller rpm are steady."""
+    def _settle(
+        self,
+        max_frames: int = 4000,
+        chunk: int = 40,
+        min_frames: int = 200,
+        servo_tol_rad: float = 1e-13,
+        rpm_tol: float = 1e-7,
+    ) -> int:
+        """Run frames with integration frozen until servos and propeller rpm are steady: the
+        servo input-output difference below ``servo_tol_rad`` and the rpm changing by less
+        than ``rpm_tol`` (relative) over a ``chunk``, after at least ``min_frames``. Returns
+        the frames run."""
         run = self._fdm.run
         last = self._n_rpm.get_double_value()
         done = 0
@@ -603,41 +815,34 @@ class Plant:
             done += chunk
             rpm = self._n_rpm.get_double_value()
             err = max(abs(i.get_double_value() - o.get_double_value()) for i, o in self._n_servo)
-            if abs(rpm - last) < 1e-7 * max(1.0, rpm) and err < 1e-13 and done >= 200:
-                return
+            if abs(rpm - last) < rpm_tol * max(1.0, rpm) and err < servo_tol_rad:
+                if done >= min_frames:
+                    return done
             last = rpm
+        return done
 
-    def _positions_to_commands(self, x: np.ndarray) -> tuple[float, float, float, float]:
-        """Trim unknowns (surface/throttle POSITIONS) -> servo commands through the dead zone."""
-        _, _, thr, de, da, dr = x
-        thr_angle = (thr - 0.5) * THROTTLE_SERVO_SPAN_RAD
-        thr_cmd = 0.5 + dead_zone_inverse(thr_angle) / THROTTLE_SERVO_SPAN_RAD
-        return dead_zone_inverse(da), dead_zone_inverse(de), dead_zone_inverse(dr), thr_cmd
+    def reset(
+        self,
+        ic: InitialConditions | None = None,
+        trim: bool = True,
+        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        solution: TrimSolution | None = None,
+    ) -> TrimResult:
+        """Set the initial conditions, start the engine and trim straight, wings-level flight
+        in the air mass of the steady wind ``wind_ned`` (m/s, the vector the air moves TO).
 
-    def _residual(self, ic: InitialConditions, x: np.ndarray) -> np.ndarray:
-        self._set_ic(ic, x[0], x[1])
-        da, de, dr, thr = self._positions_to_commands(x)
-        s = self._cmd_setters
-        s[0](da)
-        s[1](de)
-        s[2](dr)
-        s[3](thr)  # unclipped on purpose: the Newton iterate may leave 0..1 before the check
-        self._settle()
-        a = [nd.get_double_value() for nd in self._n_acc]
-        return np.array([a[0] * FT, a[1] * FT, a[2] * FT, a[3], a[4], a[5]])
-
-    def reset(self, ic: InitialConditions | None = None, trim: bool = True) -> TrimResult:
-        """Set the initial conditions, start the engine and trim straight, wings-level flight.
-
-        The trim (unknowns alpha, phi, throttle, elevator, aileron, rudder; beta = 0, gamma = 0,
-        p = q = r = 0) zeroes the six body accelerations. The side-force offset Cy0 = -0.013
-        (section 4.4) makes the straight trim slightly banked (about +4.5 deg at 33 m/s) with
-        zero sideslip, as the aircraft flies with its rudder near neutral. Afterwards the
-        commands are set so the trimmed state holds: continuing with
-        ``set_controls(trim.aileron_rad, trim.elevator_rad, trim.rudder_rad, trim.throttle)``
-        flies it on. Wind, gust and turbulence are cleared. The course is ic.course_rad (the
-        heading differs by about alpha sin(phi), 0.17 deg at 33 m/s).
-        ``trim=False`` starts wings level at alpha 0 with centred surfaces and half throttle.
+        The trim (:mod:`sim.trim`; unknowns alpha, phi, throttle, elevator, aileron, rudder;
+        beta = 0, level in the air, p = q = r = 0) zeroes the six body accelerations. The
+        side-force offset Cy0 = -0.013 (section 4.4) makes the straight trim slightly banked
+        (about +3.8 deg at 33 m/s) with zero sideslip. Airspeed, sideslip and the ground
+        velocity are consistent with the wind from the first step: the airspeed is
+        ``ic.airspeed_mps``, the ground COURSE is ``ic.course_rad`` and the heading is what the
+        wind triangle needs. Afterwards the commands are set so the trimmed state holds:
+        continuing with ``set_controls(trim.aileron_rad, trim.elevator_rad, trim.rudder_rad,
+        trim.throttle)`` flies it on. Gust and turbulence are cleared; the steady wind is
+        ``wind_ned``. ``solution`` (a :class:`sim.trim.TrimSolution` of the same inputs) skips
+        the Newton solve; the final state is the same either way. ``trim=False`` starts wings
+        level at alpha 0 with centred surfaces and half throttle.
         """
         ic = ic if ic is not None else InitialConditions()
         v = ic.airspeed_mps
@@ -649,21 +854,20 @@ class Plant:
         if not self._pristine:
             self._load()
         self._pristine = False
-        self._set_home(ic)
-        self._clear_wind()
-        for node in self._n_norm:
-            node.set_double_value(0.0)
-        self._fdm["fcs/mixture-cmd-norm"] = 1.0
+        self._prepare(ic)
         h_msl = ic.home_alt_msl_m + ic.altitude_m
         self.stall_speed_mps = self.stall_speed_at(h_msl)
         if not trim:
-            self._set_ic(ic, 0.0, 0.0)
+            self._set_ic(ic, 0.0, 0.0, 0.0, wind_ned)
             self.set_controls(0.0, 0.0, 0.0, 0.5)
             self._freeze(True)
             self._settle()
             self._freeze(False)
-            self._set_ic(ic, 0.0, 0.0)  # the settle frames moved the longitude (earth turns)
+            # the settle frames moved the longitude (earth turns)
+            self._set_ic(ic, 0.0, 0.0, 0.0, wind_ned)
             self._t0_s = self._n_time.get_double_value()
+            from sim.trim import TrimResult
+
             res = TrimResult(v, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, self._n_rpm.get_double_value())
             self.last_trim = res
             return res
@@ -672,197 +876,74 @@ class Plant:
                 f"airspeed {v:.2f} m/s is below the 1-g stall speed {self.stall_speed_mps:.2f} m/s "
                 f"at {h_msl:.0f} m MSL (CL_max {CL_MAX}): no level trim exists"
             )
-        res = self._trim(ic)
+        from sim.trim import establish, solve  # the solver lives beside the plant, not in it
+
+        if solution is None:
+            solution = solve(self, ic, wind_ned)
+            # the final state is established on a fresh model from the solution alone, so it
+            # does not depend on the Newton path (a solution reused from a RunContext gives the
+            # same state, bit for bit)
+            self._load()
+            self._prepare(ic)
+        self._pristine = False
+        res = establish(self, ic, wind_ned, solution)
         self.last_trim = res
+        self.last_trim_solution = solution
         return res
 
-    def _trim(self, ic: InitialConditions) -> TrimResult:
-        v = ic.airspeed_mps
-        rho = isa_density(ic.home_alt_msl_m + ic.altitude_m)
-        qs = 0.5 * rho * v * v * self.wing_area_m2
-        cl = self.mass_kg * G0_MPS2 / qs
-        x = np.array([cl / 4.6, 0.0, 0.5, -0.5 * cl / 4.6, 0.0, 0.0])
-        steps = np.array([1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4])
-        self._freeze(True)
-        try:
-            r = self._residual(ic, x)
-            it = 0
-            for it in range(1, TRIM_MAX_ITERATIONS + 1):
-                jac = np.empty((6, 6))
-                for j in range(6):
-                    xp = x.copy()
-                    xp[j] += steps[j]
-                    jac[:, j] = (self._residual(ic, xp) - r) / steps[j]
-                names = ("alpha", "bank", "throttle", "elevator", "aileron", "rudder")
-                dead = [names[j] for j in range(6) if not np.any(np.abs(jac[:, j]) > 1e-4)]
-                if dead:
-                    raise TrimFailure(
-                        f"trim at {v:.2f} m/s failed: {', '.join(dead)} has no effect on the "
-                        "accelerations (dead control: check the model's coefficients, servo and "
-                        "engine)"
-                    )
-                try:
-                    dx = np.linalg.solve(jac, -r)
-                except np.linalg.LinAlgError as exc:
-                    raise TrimFailure(
-                        f"trim at {v:.2f} m/s: singular Jacobian at iteration {it} ({exc}); "
-                        "a control has no effect (is the engine producing power?)"
-                    ) from exc
-                # damp large steps in alpha/phi
-                scale = min(1.0, 2.0 * DEG / max(abs(dx[0]), 0.25 * abs(dx[1]), 1e-12))
-                x = x + scale * dx
-                self._check_range(ic, x)
-                r = self._residual(ic, x)
-                if np.max(np.abs(r)) < 1e-7:
-                    break
-            else:
-                axes = (
-                    ("udot", "m/s^2", "thrust does not balance drag (throttle)"),
-                    ("vdot", "m/s^2", "side force not balanced (bank)"),
-                    ("wdot", "m/s^2", "lift does not balance weight (alpha)"),
-                    ("pdot", "rad/s^2", "rolling moment not balanced (aileron)"),
-                    ("qdot", "rad/s^2", "pitching moment not balanced (elevator)"),
-                    ("rdot", "rad/s^2", "yawing moment not balanced (rudder)"),
-                )
-                j = int(np.argmax(np.abs(r)))
-                name, unit, why = axes[j]
-                raise TrimFailure(
-                    f"trim at {v:.2f} m/s did not converge in {TRIM_MAX_ITERATIONS} Newton "
-                    f"iterations: {why}, "
-                    f"{name} = {r[j]:.3g} {unit} left (all: udot, vdot, wdot, pdot, qdot, rdot = "
-                    f"{np.array2string(r, precision=3)})"
-                )
-            self._check_range(ic, x, final=True)
-            # final state: servos and rpm settled at the solution with integration frozen, then
-            # the IC again (frozen translational integration holds the ECI position while the
-            # earth turns, so the settle frames move the longitude)
-            self._residual(ic, x)
-            self._set_ic(ic, x[0], x[1])
-            # banked with alpha > 0, the ground track differs from the heading by about
-            # alpha sin(phi): turn the heading so that the COURSE is ic.course_rad
-            st = self.state()
-            offset = math.remainder(st.course_rad - st.psi_rad, 2.0 * math.pi)
-            self._psi_offset_rad = offset
-            self._set_ic(ic, x[0], x[1], psi_offset_rad=offset)
-        finally:
-            self._freeze(False)
-        self._t0_s = self._n_time.get_double_value()
-        da, de, dr, thr = self._positions_to_commands(x)
-        return TrimResult(
-            airspeed_mps=v,
-            alpha_rad=float(x[0]),
-            theta_rad=self._fdm["attitude/theta-rad"],
-            elevator_rad=float(de),
-            aileron_rad=float(da),
-            rudder_rad=float(dr),
-            throttle=float(thr),
-            rpm=self._n_rpm.get_double_value(),
-            phi_rad=float(x[1]),
-            iterations=it,
-            residual=float(np.max(np.abs(r))),
+    def _prepare(self, ic: InitialConditions) -> None:
+        """Home point, wind cleared, normalised commands zero, mixture rich."""
+        self._set_home(ic)
+        self._clear_wind()
+        for node in self._n_norm:
+            node.set_double_value(0.0)
+        self._fdm["fcs/mixture-cmd-norm"] = 1.0
+
+
+def air_mass_state(
+    airspeed_mps: float,
+    alpha_rad: float,
+    phi_rad: float,
+    course_rad: float,
+    wind_ned: tuple[float, float, float],
+) -> tuple[float, float, tuple[float, float, float]]:
+    """(theta_rad, psi_rad, ground velocity NED m/s) of flight at ``airspeed_mps`` with angle of
+    attack ``alpha_rad``, zero sideslip, bank ``phi_rad``, level in the air mass, on the ground
+    course ``course_rad`` in the steady wind ``wind_ned`` (TO).
+
+    With beta = 0 the air velocity is V (cos alpha, 0, sin alpha) in body axes; level in the
+    air: tan(theta) = cos(phi) tan(alpha); the air track is the heading plus
+    delta = atan2(-sin(phi) sin(alpha), cos(theta) cos(alpha) + sin(theta) cos(phi) sin(alpha)).
+    The wind triangle gives the air track chi_a on the course: V sin(chi_a - course) = -w_perp,
+    w_perp the wind across the course; ground velocity = air velocity + wind. ``TrimRangeError``
+    when the wind across the course reaches the airspeed or the ground speed along it is not
+    positive.
+    """
+    v = airspeed_mps
+    theta = math.atan(math.cos(phi_rad) * math.tan(alpha_rad))
+    fwd = math.cos(theta) * math.cos(alpha_rad) + math.sin(theta) * math.cos(phi_rad) * math.sin(
+        alpha_rad
+    )
+    delta = math.atan2(-math.sin(phi_rad) * math.sin(alpha_rad), fwd)
+    wn, we, wd = wind_ned
+    if not (wn or we):
+        chi_a = course_rad
+    else:
+        w_perp = -wn * math.sin(course_rad) + we * math.cos(course_rad)
+        if abs(w_perp) >= v:
+            raise TrimRangeError(
+                f"a wind of {w_perp:.1f} m/s across the initial course is at least the airspeed "
+                f"{v:.1f} m/s: no heading holds the course"
+            )
+        chi_a = course_rad + math.asin(-w_perp / v)
+    vn = v * math.cos(chi_a) + wn
+    ve = v * math.sin(chi_a) + we
+    if vn * math.cos(course_rad) + ve * math.sin(course_rad) <= 0.0:
+        raise TrimRangeError(
+            f"the wind ({wn:.1f}, {we:.1f}) m/s N/E is at least the airspeed {v:.1f} m/s against "
+            "the initial course: the aircraft cannot make way along it"
         )
-
-    def _check_range(self, ic: InitialConditions, x: np.ndarray, final: bool = False) -> None:
-        v = ic.airspeed_mps
-        alpha, phi, thr = x[0], x[1], x[2]
-        if not np.all(np.isfinite(x)):
-            raise TrimFailure(f"trim at {v:.2f} m/s diverged (non-finite iterate {x})")
-        if alpha > self.alpha_stall_rad:
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: level flight needs alpha {alpha / DEG:.1f} deg, above the "
-                f"stall angle {self.alpha_stall_rad / DEG:.1f} deg (too slow to trim)"
-            )
-        if thr > 1.0 + (0.0 if final else 0.5):
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: level flight needs throttle {thr:.2f} > 1 (faster than "
-                "the maximum level speed)"
-            )
-        if thr < 0.0 - (0.0 if final else 0.5):
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: level flight needs throttle {thr:.2f} < 0 (the engine's "
-                "idle power is more than the drag: too slow for this power curve)"
-            )
-        lim = SERVO_TRAVEL_RAD - SERVO_DEAD_ZONE_RAD
-        if final and max(abs(x[3]), abs(x[4]), abs(x[5])) > lim:
-            raise TrimRangeError(
-                f"airspeed {v:.2f} m/s: trim needs a surface beyond the servo travel "
-                f"(elevator {x[3] / DEG:.1f}, aileron {x[4] / DEG:.1f}, "
-                f"rudder {x[5] / DEG:.1f} deg)"
-            )
-        if abs(phi) > 30.0 * DEG:
-            raise TrimFailure(f"trim at {v:.2f} m/s diverged in bank ({phi / DEG:.1f} deg)")
-
-    # ----------------------------------------------------------------------------------------
-    # measurements on the model (integration frozen)
-
-    def measure_roll_control_power(
-        self, airspeed_mps: float, delta_rad: float = 1.0 * DEG, ic: InitialConditions | None = None
-    ) -> float:
-        """b(t,x) = d(pdot)/d(delta_a) (rad/s^2 per rad, eqs. B.14, B.29) measured on the model.
-
-        Trims at ``airspeed_mps``, freezes the integration, moves the aileron POSITION by
-        +-``delta_rad`` about trim and takes the central difference of JSBSim's pdot.
-        """
-        base = ic if ic is not None else InitialConditions()
-        ic2 = InitialConditions(**{**base.__dict__, "airspeed_mps": airspeed_mps})
-        self.reset(ic2)
-        tr = self.last_trim
-        assert tr is not None
-        x_da = dead_zone(tr.aileron_rad)
-        pd = []
-        self._freeze(True)
-        try:
-            for sgn in (+1.0, -1.0):
-                self._n_cmd[0].set_double_value(dead_zone_inverse(x_da + sgn * delta_rad))
-                self._settle()
-                pd.append(self._n_acc[3].get_double_value())
-            self._n_cmd[0].set_double_value(tr.aileron_rad)
-            self._settle()
-        finally:
-            self._freeze(False)
-        self._t0_s = self._n_time.get_double_value()
-        return (pd[0] - pd[1]) / (2.0 * delta_rad)
-
-    def measure_climb_rate(
-        self, airspeed_mps: float, throttle: float = 1.0, ic: InitialConditions | None = None
-    ) -> float:
-        """Excess-power climb rate (m/s) at ``airspeed_mps``: (T - D) V / W = d(udot) V / g.
-
-        Trims level, freezes the integration, sets ``throttle`` (rpm settled) and takes the change
-        of the body x acceleration.
-        """
-        base = ic if ic is not None else InitialConditions()
-        tr = self.reset(InitialConditions(**{**base.__dict__, "airspeed_mps": airspeed_mps}))
-        self._freeze(True)
-        try:
-            u0 = self._n_acc[0].get_double_value() * FT
-            self.set_controls(tr.aileron_rad, tr.elevator_rad, tr.rudder_rad, throttle)
-            self._settle()
-            u1 = self._n_acc[0].get_double_value() * FT
-        finally:
-            self._freeze(False)
-        return (u1 - u0) * airspeed_mps / G0_MPS2
-
-    def measure_roll_damping(
-        self, airspeed_mps: float, dp_radps: float = 0.05, ic: InitialConditions | None = None
-    ) -> float:
-        """L_p = d(pdot)/dp (1/s) at trim, integration frozen; roll subsidence tau = -1/L_p."""
-        base = ic if ic is not None else InitialConditions()
-        ic2 = InitialConditions(**{**base.__dict__, "airspeed_mps": airspeed_mps})
-        tr = self.reset(ic2)
-        pd = []
-        self._freeze(True)
-        try:
-            for sgn in (+1.0, -1.0):
-                self._set_ic(ic2, tr.alpha_rad, tr.phi_rad, sgn * dp_radps, self._psi_offset_rad)
-                self._settle()
-                pd.append(self._n_acc[3].get_double_value())
-            self._set_ic(ic2, tr.alpha_rad, tr.phi_rad, 0.0, self._psi_offset_rad)
-            self._settle()
-        finally:
-            self._freeze(False)
-        self._t0_s = self._n_time.get_double_value()
-        return (pd[0] - pd[1]) / (2.0 * dp_radps)
+    return theta, chi_a - delta, (vn, ve, wd)
 
 
 def dead_zone(cmd: float, half_width: float = SERVO_DEAD_ZONE_RAD) -> float:

@@ -95,6 +95,7 @@ def test_every_top_level_package_has_a_layer():
     packages = {p.parent.name for p in ROOT.glob("*/__init__.py")}
     packages |= {p.name for p in ROOT.iterdir() if p.is_dir() and any(p.glob("*.py"))}
     packages -= {"tests", "benchmarks", "build", ".ci"}
+    packages -= {"aircraft"}  # a data package (the JSBSim model files), no code to layer
     assert packages <= set(LAYERS), f"packages without a layer: {sorted(packages - set(LAYERS))}"
 
 
