@@ -13,7 +13,7 @@ A mission is one of
 400 m circle to a 250 m circle in flight, Figure 3.11). From the north/east position and ground
 velocity it returns the cross-track error ``y`` (positive to the RIGHT of the path direction,
 Figure 2.6), the reference course ``chi_R``, its rate ``chi_R_dot`` (+-V/R on arcs, 0 on lines,
-V the ground speed, (2.50)), the intercept course ``chi_E = chi - chi_R`` wrapped to (-pi, pi]
+V the ground speed, (2.50); optionally the projection point's rate, ``chi_r_dot="projection"``), the intercept course ``chi_E = chi - chi_R`` wrapped to (-pi, pi]
 (section 2.3.2.1), the signed curvature, the active leg and the distance to the next switch.
 
 Geometry (all in the north/east plane, metres, angles from north towards east):
@@ -52,6 +52,12 @@ _TWO_PI = 2.0 * math.pi
 V_FLOOR_MPS = 1.0
 """Lowest ground speed (m/s) a law is given (see PathOutput.guidance_input)."""
 _EPS_ANGLE = 1e-9
+CHI_R_DOT_MODES = ("thesis", "projection")
+"""How chi_R_dot is given on arcs: ``thesis`` lam V / R everywhere (2.50); ``projection`` the
+rate of the path direction at the projection point (:func:`projection_chi_r_dot`)."""
+PROJECTION_DEN_MIN = 0.1
+"""Floor on 1 - kappa y = d / R in :func:`projection_chi_r_dot` (within R/10 of an arc's centre
+the projection point is ill defined and its rate unbounded)."""
 
 
 @dataclass(frozen=True)
@@ -372,6 +378,19 @@ class _Plan:
         self.notes = tuple(notes)
 
 
+def projection_chi_r_dot(curvature_1pm: float, v_mps: float, chi_e_rad: float, y_m: float) -> float:
+    """Rate (rad/s) of the path direction at the aircraft's projection point (Serret-Frenet).
+
+    The projection point moves along the path at s_dot = V cos(chi_E) / (1 - kappa y) and the
+    path direction turns at kappa per metre, so chi_R_dot = kappa V cos(chi_E) / (1 - kappa y).
+    On an arc 1 - kappa y = d / R (d the distance from the centre), i.e. lam V cos(chi_E) / d:
+    the thesis's V / R (2.50) only on the circle and flying along it. Flying against the arc's
+    direction it is negative. 1 - kappa y is floored at PROJECTION_DEN_MIN.
+    """
+    den = max(1.0 - curvature_1pm * y_m, PROJECTION_DEN_MIN)
+    return curvature_1pm * v_mps * math.cos(chi_e_rad) / den
+
+
 # --------------------------------------------------------------------------------------------
 
 
@@ -432,13 +451,20 @@ class PathManager:
         mission: Mission,
         schedule: tuple[MissionChange, ...] = (),
         switch_lead_s: float = 0.0,
+        chi_r_dot: str = "thesis",
     ) -> None:
         """``switch_lead_s`` (s): turn anticipation. A segment is left when the switch point
         (P1 onto a fillet arc, P2 off it, Figure 2.9) is less than ``switch_lead_s`` x ground
         speed ahead, so the roll-in and roll-out lag of the inner loop is spent before the
-        curvature changes. 0 (default) switches exactly at P1/P2 as in the thesis."""
+        curvature changes. 0 (default) switches exactly at P1/P2 as in the thesis.
+
+        ``chi_r_dot``: ``"thesis"`` (default) gives chi_R_dot = lam V / R on arcs (2.50);
+        ``"projection"`` gives the projection point's rate (:func:`projection_chi_r_dot`)."""
         if not (math.isfinite(switch_lead_s) and switch_lead_s >= 0.0):
             raise ValueError(f"switch_lead_s={switch_lead_s!r} must be >= 0 (s)")
+        if chi_r_dot not in CHI_R_DOT_MODES:
+            raise ValueError(f"chi_r_dot={chi_r_dot!r} must be one of {CHI_R_DOT_MODES}")
+        self._projection = chi_r_dot == "projection"
         self.switch_lead_s = float(switch_lead_s)
         times = [c.at_s for c in schedule]
         for i, t in enumerate(times):
@@ -554,11 +580,16 @@ class PathManager:
                 geo = _line_geometry if isinstance(seg, _Line) else _arc_geometry
                 y, chi_r, curvature, dist, _ = geo(seg, north_m, east_m)
         chi = math.atan2(ve_mps, vn_mps) if v > 0.0 else chi_r
+        chi_e = wrap_pi(chi - chi_r)
+        if self._projection and curvature != 0.0:
+            chi_r_dot = projection_chi_r_dot(curvature, v, chi_e, y)
+        else:
+            chi_r_dot = curvature * v  # +-V/R on arcs, 0 on lines (2.50)
         return PathOutput(
             y_m=y,
             chi_r_rad=wrap_pi(chi_r),
-            chi_r_dot_radps=curvature * v,  # +-V/R on arcs, 0 on lines (2.50)
-            chi_e_rad=wrap_pi(chi - chi_r),
+            chi_r_dot_radps=chi_r_dot,
+            chi_e_rad=chi_e,
             curvature_1pm=curvature,
             v_mps=v,
             leg_index=seg.leg,

@@ -136,7 +136,9 @@ def run(
 
         mission, schedule = scenario.mission()
         lead = scenario.mission_spec.switch_lead_s
-        path = PathManager(mission, schedule, switch_lead_s=lead)
+        path = PathManager(
+            mission, schedule, switch_lead_s=lead, chi_r_dot=scenario.mission_spec.chi_r_dot
+        )
         law = make_law(scenario.guidance.law, scenario.guidance_overrides())
         roll_ap = make_roll_autopilot(scenario.autopilot.roll.law, scenario.roll_overrides())
         alt_hold = AltitudeHold(scenario.altitude_params(trim))

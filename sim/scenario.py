@@ -300,6 +300,12 @@ class MissionSpec(_OneMission):
         ge=0.0,
         le=5.0,
     )
+    chi_r_dot: Literal["thesis", "projection"] = _f(
+        "thesis",
+        "-",
+        "chi_R_dot handed to guidance on arcs: thesis (+-V/R everywhere, (2.50)) or projection "
+        "(the projection point's rate kappa V cos(chi_E)/(1 - kappa y), guidance.path)",
+    )
 
     @model_validator(mode="after")
     def _sorted(self) -> MissionSpec:
@@ -787,7 +793,11 @@ class Scenario(_M):
         from guidance.path import PathManager
 
         try:
-            PathManager(*self.mission(), switch_lead_s=self.mission_spec.switch_lead_s)
+            PathManager(
+                *self.mission(),
+                switch_lead_s=self.mission_spec.switch_lead_s,
+                chi_r_dot=self.mission_spec.chi_r_dot,
+            )
         except ValueError as exc:
             raise ValueError(f"@mission: {exc}") from None
         return self
