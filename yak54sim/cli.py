@@ -27,6 +27,10 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     ),
     "report": ("yak54sim.report", "the plant's derived figures: trim table, b(t,x), envelope"),
     "docs": ("yak54sim.docs", "regenerate the generated reference pages under docs/"),
+    "reproduce": (
+        "yak54sim.reproduce.cli",
+        "fly the thesis's flight experiments and write the comparison report",
+    ),
     "sweep": (
         "yak54sim.sweep.cli",
         "fly a Monte Carlo sweep file (plan, resumable results, report)",

@@ -88,8 +88,11 @@ def band(quantity: str, value: float) -> float:
     return math.nan
 
 
-def band_text(quantity: str) -> str:
-    """The band in words, for tables."""
+def band_text(claim: Claim) -> str:
+    """The band of a claim in words, for tables."""
+    if claim.kind == "order" and claim.quantity != "chatter":
+        return "same ordering"
+    quantity = claim.quantity
     return {
         "time": f"+-max({TIME_REL:.0%}, {TIME_ABS_S:g} s)",
         "time_constant": f"+-{TIME_REL:.0%}",

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from yak54sim.reproduce import metrics as M
+from yak54sim.reproduce import metrics as mt
 from yak54sim.reproduce.bands import Claim
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -63,6 +63,8 @@ class Row:
     unit: str
     measure: Callable[[Logs], float | bool]
     detail: Callable[[Logs], str] | None = None
+    derivation: Callable[[], list[str]] | None = None
+    """Arithmetic from the thesis's own equations that bears on this figure (report lines)."""
 
 
 @dataclass(frozen=True)
@@ -92,8 +94,6 @@ class Experiment:
     variants: tuple[Variant, ...] = ()
     """Experiment-specific causes to test when a row is outside its band (beside the wind
     direction and plant sweeps every experiment gets)."""
-    derivation: Callable[[], list[str]] | None = None
-    """Arithmetic that bears on the disagreement (a thesis inconsistency), as report lines."""
     notes: tuple[str, ...] = field(default=())
 
 
@@ -101,61 +101,61 @@ class Experiment:
 # measures (each one a metric of metrics.py on a role's log)
 
 
-def _w(df: pd.DataFrame, phase: int | None, leg: int | None = None) -> M.Window:
+def _w(df: pd.DataFrame, phase: int | None, leg: int | None = None) -> mt.Window:
     if phase is None and leg is None:
-        return M.Window()
+        return mt.Window()
     if leg is not None:
         rows = df.loc[df["leg_index"] == leg, "t_s"]
         t0 = float(rows.iloc[0]) if len(rows) else math.nan
         nxt = df.loc[(df["t_s"] > t0) & (df["leg_index"] != leg), "t_s"]
         t1 = float(nxt.iloc[0]) if len(nxt) else math.inf
-        return M.Window(t0, t1, phase)
-    t0 = M.phase_start(df, phase)
-    return M.Window(t0 if math.isfinite(t0) else 0.0, math.inf, phase)
+        return mt.Window(t0, t1, phase)
+    t0 = mt.phase_start(df, phase)
+    return mt.Window(t0 if math.isfinite(t0) else 0.0, math.inf, phase)
 
 
 def time_below(x_m: float, role: str = "main", phase: int | None = None) -> Callable:
-    return lambda L: M.time_below(L[role], x_m, _w(L[role], phase))
+    return lambda L: mt.time_below(L[role], x_m, _w(L[role], phase))
 
 
 def steady(role: str = "main", phase: int | None = None, leg: int | None = None) -> Callable:
-    return lambda L: M.steady_error(L[role], _w(L[role], phase, leg))[0]
+    return lambda L: mt.steady_error(L[role], _w(L[role], phase, leg))[0]
 
 
 def steady_detail(role: str = "main", phase: int | None = None, leg: int | None = None):
     def f(L: Logs) -> str:
-        p95, med = M.steady_error(L[role], _w(L[role], phase, leg))
+        p95, med = mt.steady_error(L[role], _w(L[role], phase, leg))
         return f"median {med:.1f} m" if math.isfinite(med) else "never captured"
 
     return f
 
 
 def steady_chi(role: str = "main", phase: int | None = None) -> Callable:
-    return lambda L: M.steady_chi_e_deg(L[role], _w(L[role], phase))
+    return lambda L: mt.steady_chi_e_deg(L[role], _w(L[role], phase))
 
 
 def peak(column: str, role: str = "main", t0: float = 0.0, t1: float = math.inf) -> Callable:
-    return lambda L: M.peak_deg(L[role], column, M.Window(t0, t1))
+    return lambda L: mt.peak_deg(L[role], column, mt.Window(t0, t1))
 
 
 def p95_deg(column: str, role: str = "main") -> Callable:
-    return lambda L: M.percentile_deg(L[role], column, 95.0)
+    return lambda L: mt.percentile_deg(L[role], column, 95.0)
 
 
 def peak_y(role: str = "main", t0: float = 0.0, t1: float = math.inf) -> Callable:
     def f(L: Logs) -> float:
-        w = M.Window(t0, t1).select(L[role])
+        w = mt.Window(t0, t1).select(L[role])
         return float(np.max(np.abs(w["y_m"].to_numpy()))) if len(w) else math.nan
 
     return f
 
 
 def overshoot(role: str = "main", phase: int | None = None, leg: int | None = None) -> Callable:
-    return lambda L: M.overshoot_m(L[role], _w(L[role], phase, leg))
+    return lambda L: mt.overshoot_m(L[role], _w(L[role], phase, leg))
 
 
 def reaching(role: str = "main", sigma_min: float = 0.15) -> Callable:
-    return lambda L: M.reaching_time(L[role], sigma_min)
+    return lambda L: mt.reaching_time(L[role], sigma_min)
 
 
 def ordered(first: Callable, second: Callable) -> Callable:
@@ -173,17 +173,17 @@ def order_detail(first: Callable, second: Callable, unit: str) -> Callable:
 
 
 def chatter_tv(role: str, t_from: float) -> Callable:
-    return lambda L: M.chattering(L[role], M.Window(t_from)).tv_dps
+    return lambda L: mt.chattering(L[role], mt.Window(t_from)).tv_dps
 
 
 def chatter_hz(role: str, t_from: float) -> Callable:
-    return lambda L: M.chattering(L[role], M.Window(t_from)).dominant_hz
+    return lambda L: mt.chattering(L[role], mt.Window(t_from)).dominant_hz
 
 
 def chatter_ratio_ok(noisy: str, quiet: str, t_from: float) -> Callable:
     def f(L: Logs) -> bool:
-        a = M.chattering(L[noisy], M.Window(t_from)).tv_dps
-        b = M.chattering(L[quiet], M.Window(t_from)).tv_dps
+        a = mt.chattering(L[noisy], mt.Window(t_from)).tv_dps
+        b = mt.chattering(L[quiet], mt.Window(t_from)).tv_dps
         return bool(math.isfinite(a) and math.isfinite(b) and a >= 5.0 * b)
 
     return f
@@ -191,8 +191,8 @@ def chatter_ratio_ok(noisy: str, quiet: str, t_from: float) -> Callable:
 
 def chatter_ratio_detail(noisy: str, quiet: str, t_from: float) -> Callable:
     def f(L: Logs) -> str:
-        a = M.chattering(L[noisy], M.Window(t_from))
-        b = M.chattering(L[quiet], M.Window(t_from))
+        a = mt.chattering(L[noisy], mt.Window(t_from))
+        b = mt.chattering(L[quiet], mt.Window(t_from))
         return (
             f"{noisy} {a.tv_dps:.1f} deg/s at {a.dominant_hz:.1f} Hz, {quiet} {b.tv_dps:.1f} "
             f"deg/s at {b.dominant_hz:.1f} Hz: ratio {a.tv_dps / b.tv_dps:.0f}"
@@ -203,25 +203,25 @@ def chatter_ratio_detail(noisy: str, quiet: str, t_from: float) -> Callable:
 
 def roll_error(role: str, t_from: float) -> Callable:
     def f(L: Logs) -> float:
-        w = M.Window(t_from).select(L[role])
+        w = mt.Window(t_from).select(L[role])
         return float(np.mean(np.abs(w["true_phi_rad"] - w["phi_ref_rad"]))) * 180.0 / math.pi
 
     return f
 
 
 def tau(role: str = "main", t_step: float = 3.0) -> Callable:
-    return lambda L: M.roll_time_constant(L[role], t_step)
+    return lambda L: mt.roll_time_constant(L[role], t_step)
 
 
 def max_diff(a: str, b: str, column: str, deg: bool = False) -> Callable:
     k = 180.0 / math.pi if deg else 1.0
-    return lambda L: M.max_difference(L[a], L[b], column) * k
+    return lambda L: mt.max_difference(L[a], L[b], column) * k
 
 
 def y_at_change(role: str = "main", phase: int = 1) -> Callable:
     def f(L: Logs) -> str:
         df = L[role]
-        t0 = M.phase_start(df, phase)
+        t0 = mt.phase_start(df, phase)
         if not math.isfinite(t0):
             return ""
         row = df[df["t_s"] >= t0].iloc[0]
@@ -287,10 +287,17 @@ def _sigma_p_parallel_bound() -> list[str]:
     )
     v_max = p.v_max_mps
     worst = float((2 * v_max**2 * p.alpha2 * p.beta2 / (g * math.sqrt(math.pi)) * shape).max())
+
+    def on_manifold(v: float, y: float) -> float:
+        c = 2 * v**2 * p.alpha2 * p.beta2 * math.exp(-((p.beta2 * y) ** 2))
+        return c / (g * math.sqrt(math.pi)) * math.sin(p.alpha2 * math.erf(p.beta2 * y))
+
     lines.append(
         "on the manifold (3.19) the roll-out command is c(y) sin(alpha2 erf(beta2 y)), "
-        "c(y) = 2 V^2 alpha2 beta2 exp(-beta2^2 y^2)/(g sqrt(pi)); its maximum over y at the "
-        f"envelope's highest ground speed, {v_max:g} m/s, is {worst:.3f}: "
+        "c(y) = 2 V^2 alpha2 beta2 exp(-beta2^2 y^2)/(g sqrt(pi)): at y = 150 m "
+        f"{math.degrees(math.atan(on_manifold(33.0, 150.0))):.1f} deg at 33 m/s and "
+        f"{math.degrees(math.atan(on_manifold(v_max, 150.0))):.1f} deg at {v_max:g} m/s; its "
+        f"maximum over y at the envelope's highest ground speed, {v_max:g} m/s, is {worst:.3f}: "
         f"{math.degrees(math.atan(worst)):.1f} deg;"
     )
     lines.append(
@@ -344,8 +351,17 @@ def _lead_lag_model_tau() -> list[str]:
 
 PHI_REF, PHI, DA = "phi_ref_rad", "ahrs_phi_rad", "delta_a_cmd_rad"
 CONV = (("guidance.law", "rta"), ("autopilot.roll.law", "lead_lag"))
-AWAY = (("initial.course_deg", 45.0),)
-"""Initial heading 45 deg away from a northbound path for an aircraft east of it."""
+HEADINGS_AWAY = (
+    Variant("course45", "initial heading", (("initial.course_deg", 45.0),)),
+    Variant("course90", "initial heading", (("initial.course_deg", 90.0),)),
+)
+"""Initial headings 45 and 90 deg away from a northbound path for an aircraft east of it (the
+thesis gives none; parallel is the scenarios' choice)."""
+HEADINGS_OTHER = (
+    Variant("course0", "initial heading", (("initial.course_deg", 0.0),)),
+    Variant("course45", "initial heading", (("initial.course_deg", 45.0),)),
+)
+"""For the 45 deg intercept starts: parallel, and 45 deg away instead of toward the path."""
 
 
 def _one(scenario: str) -> dict[str, RunSpec]:
@@ -368,6 +384,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 about("bank", 40.0, "~40 deg (at y = 150 m)"),
                 "deg",
                 peak(PHI_REF),
+                derivation=_sigma_p_parallel_bound,
             ),
             Row(
                 "aileron, 95th percentile",
@@ -376,8 +393,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 p95_deg(DA),
             ),
         ),
-        variants=(Variant("away45", "initial heading", AWAY),),
-        derivation=_sigma_p_parallel_bound,
+        variants=HEADINGS_AWAY,
     ),
     Experiment(
         "ch3_sigma_p_large",
@@ -455,6 +471,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 about("bank", 40.0, "~40 deg (at y ~ 200 m)"),
                 "deg",
                 peak(PHI_REF, t1=50.0),
+                derivation=_sigma_c_parallel_bound,
             ),
             Row(
                 "overshoot after the -100 m disturbance",
@@ -464,8 +481,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 y_at_change(phase=1),
             ),
         ),
-        variants=(Variant("away45", "initial heading", AWAY),),
-        derivation=_sigma_c_parallel_bound,
+        variants=HEADINGS_AWAY,
     ),
     Experiment(
         "ch3_sigma_c_curved",
@@ -511,6 +527,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             Row("time from 100 m to 7 m", about("time", 14.0, "~14 s"), "s", time_below(7.0)),
             Row("peak commanded bank", below("bank", 25.0, "< 25 deg"), "deg", peak(PHI_REF)),
         ),
+        variants=HEADINGS_OTHER,
     ),
     Experiment(
         "ch4_rta_large",
@@ -699,6 +716,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             ),
         ),
         plots="compare",
+        variants=HEADINGS_OTHER,
     ),
     Experiment(
         "ch5_compare_large",
@@ -750,21 +768,21 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 "PIGC: time to capture (10 m)",
                 about("time", 6.0, "~6 s"),
                 "s",
-                time_below(M.CAPTURE_M),
+                time_below(mt.CAPTURE_M),
             ),
             Row(
                 "conventional: time to capture (10 m)",
                 about("time", 12.0, "~12 s"),
                 "s",
-                time_below(M.CAPTURE_M, "conventional"),
+                time_below(mt.CAPTURE_M, "conventional"),
             ),
             Row(
                 "PIGC faster",
                 order("PIGC faster (6 vs 12 s)"),
                 "-",
-                ordered(time_below(M.CAPTURE_M), time_below(M.CAPTURE_M, "conventional")),
+                ordered(time_below(mt.CAPTURE_M), time_below(mt.CAPTURE_M, "conventional")),
                 order_detail(
-                    time_below(M.CAPTURE_M), time_below(M.CAPTURE_M, "conventional"), "s"
+                    time_below(mt.CAPTURE_M), time_below(mt.CAPTURE_M, "conventional"), "s"
                 ),
             ),
         ),
@@ -928,13 +946,20 @@ EXPERIMENTS: tuple[Experiment, ...] = (
         "4.1.1",
         "4.2",
         {"main": RunSpec("fig42_lead_lag_step", label="lead-lag, 10 deg step")},
-        (Row("fitted tau", about("time_constant", 0.3, "0.3 s"), "s", tau()),),
+        (
+            Row(
+                "fitted tau",
+                about("time_constant", 0.3, "0.3 s"),
+                "s",
+                tau(),
+                derivation=_lead_lag_model_tau,
+            ),
+        ),
         plots="roll_step",
         variants=tuple(
             Variant(f"step{a}", "step size", (("guidance.params.step_deg", float(a)),))
             for a in (20, 30, 45)
         ),
-        derivation=_lead_lag_model_tau,
     ),
 )
 

@@ -1,0 +1,237 @@
+"""``reproduce()``: select the experiments, fly them, hold every row to its band, fly the backing
+runs for the rows outside, and the studies (orbit entry, bank overshoot and chattering).
+
+Two batches go through the pool: first every experiment's runs and the studies' runs, then the
+backing variants of the experiments with a row outside its band (which rows are outside is only
+known after the first batch).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import fnmatch
+import subprocess
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+from yak54sim.reproduce import bands, studies, verdicts
+from yak54sim.reproduce.experiments import EXPERIMENTS, ROOT, Experiment, RunSpec
+from yak54sim.reproduce.runner import Clock, Flown, PendingKey, fly, logs_of, scenario_of
+
+STUDIES = ("orbit_entry", "envelope")
+"""Keys of the studies --only can select (beside the experiments' keys)."""
+
+
+class SelectionError(ValueError):
+    """--only matched nothing."""
+
+
+@dataclass
+class ExperimentResult:
+    exp: Experiment
+    rows: list[verdicts.RowResult]
+    verdict: str
+    status: dict[str, tuple[str, str]]
+    """role -> (status, reason) of its run."""
+    backing: dict[int, list[verdicts.Backing]] = field(default_factory=dict)
+    conclusion: dict[int, str] = field(default_factory=dict)
+    design: dict[str, tuple[studies.DesignVerdict, studies.DesignVerdict]] = field(
+        default_factory=dict
+    )
+    """role -> (guidance law verdict, roll autopilot verdict)."""
+
+
+@dataclass
+class OrbitRow:
+    law: str
+    autopilot: str
+    checker: studies.DesignVerdict
+    entry: dict[str, studies.EntryCondition | None]
+    captured: dict[str, tuple[bool, float]]
+    status: dict[str, str]
+
+
+@dataclass
+class Results:
+    experiments: list[ExperimentResult]
+    flown: dict[str, Flown]
+    orbit: list[OrbitRow] | None
+    envelope: list[studies.EnvelopeFigures] | None
+    started_utc: str
+    commit: str
+    jobs: int
+    wall_s: float = 0.0
+    run_wall_s: float = 0.0
+    only: str | None = None
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.flown)
+
+    def counts(self) -> tuple[int, int, int, int]:
+        """(experiments inside, experiments with a banded row, rows inside, banded rows)."""
+        banded_exp = [e for e in self.experiments if e.verdict != bands.NO_BAND]
+        rows = [r for e in self.experiments for r in e.rows if r.verdict != bands.NO_BAND]
+        return (
+            sum(e.verdict == bands.INSIDE for e in banded_exp),
+            len(banded_exp),
+            sum(r.verdict == bands.INSIDE for r in rows),
+            len(rows),
+        )
+
+
+def select(only: str | None) -> tuple[list[Experiment], list[str]]:
+    """Experiments and studies matching the comma-separated fnmatch patterns (all if None)."""
+    if not only:
+        return list(EXPERIMENTS), list(STUDIES)
+    pats = [p.strip() for p in only.split(",") if p.strip()]
+    exps = [e for e in EXPERIMENTS if any(fnmatch.fnmatchcase(e.key, p) for p in pats)]
+    sts = [s for s in STUDIES if any(fnmatch.fnmatchcase(s, p) for p in pats)]
+    if not exps and not sts:
+        known = ", ".join([e.key for e in EXPERIMENTS] + list(STUDIES))
+        raise SelectionError(f"--only {only!r} matches no experiment or study (known: {known})")
+    return exps, sts
+
+
+def git_commit() -> str:
+    """Short commit of the checkout (``-dirty`` with uncommitted changes), or ``unknown``."""
+    try:
+        head = subprocess.run(
+            ["git", "rev-parse", "--short=12", "HEAD"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return head + ("-dirty" if dirty else "")
+
+
+def _design(exp: Experiment) -> dict[str, tuple[studies.DesignVerdict, studies.DesignVerdict]]:
+    out = {}
+    for role, spec in exp.runs.items():
+        try:
+            sc = scenario_of(spec)
+        except PendingKey:
+            continue
+        law, ap = sc.guidance.law, sc.autopilot.roll.law
+        if law == "roll_step":
+            g = studies.DesignVerdict(law, None, (), "a roll-reference step, no guidance")
+        else:
+            g = studies.design_verdict(law, sc.guidance_overrides())
+        out[role] = (g, studies.autopilot_verdict(ap, sc.roll_overrides()))
+    return out
+
+
+def reproduce(
+    only: str | None = None,
+    jobs: int = 2,
+    on_done: Callable[[Flown, int, int], None] | None = None,
+) -> Results:
+    """Fly the selected experiments and studies; see the module docstring."""
+    clock = Clock()
+    started = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    exps, sts = select(only)
+    specs: list[RunSpec] = [s for e in exps for s in e.runs.values()]
+    if "orbit_entry" in sts:
+        specs += studies.orbit_specs()
+    envelope_pairs: list[tuple[str, str, RunSpec, RunSpec]] = []
+    if "envelope" in sts:
+        for law in studies.LAWS:
+            for ap in studies.AUTOPILOTS:
+                loiter, straight = studies.envelope_specs(law, ap)
+                envelope_pairs.append((law, ap, loiter, straight))
+                specs += [loiter, straight]
+    flown = fly(specs, jobs, on_done)
+
+    results: list[ExperimentResult] = []
+    for e in exps:
+        logs = logs_of(e.runs, flown)
+        rows = verdicts.evaluate(e, logs)
+        status = {
+            role: (flown[s.key].status, flown[s.key].reason) if s.key in flown else ("missing", "")
+            for role, s in e.runs.items()
+        }
+        results.append(
+            ExperimentResult(e, rows, verdicts.experiment_verdict(rows), status, design=_design(e))
+        )
+
+    # second batch: the backing variants of experiments with a row outside its band
+    backing_specs: list[RunSpec] = []
+    for er in results:
+        if any(r.verdict == bands.OUTSIDE for r in er.rows):
+            for v in verdicts.variants_for(er.exp):
+                if verdicts.pending_reason(er.exp, v) is None:
+                    backing_specs += verdicts.variant_roles(er.exp, v).values()
+    flown.update(fly(backing_specs, jobs, on_done))
+    for er in results:
+        for i, r in enumerate(er.rows):
+            if r.verdict == bands.OUTSIDE:
+                b = verdicts.back(er.exp, r.row, flown)
+                er.backing[i] = b
+                er.conclusion[i] = verdicts.conclusion(er.exp, r.row, b)
+
+    orbit = None
+    if "orbit_entry" in sts:
+        orbit = []
+        for law, ap in studies.ORBIT_LAWS.items():
+            entry, cap, stat = {}, {}, {}
+            for mode in studies.MODES:
+                spec = studies.orbit_spec(law, mode)
+                f = flown.get(spec.key)
+                stat[mode] = f.status if f else "missing"
+                if f is None or f.log is None or not len(f.log):
+                    entry[mode], cap[mode] = None, (False, float("nan"))
+                    continue
+                sc = scenario_of(spec)
+                orb = sc.mission_spec.orbit
+                y, chi_e, v = studies.entry_state(f.log)
+                entry[mode] = studies.entry_reachability(
+                    law, mode, y, chi_e, v, orb.radius_m, orb.direction == "cw"
+                )
+                cap[mode] = studies.mt.captures(f.log) if f.ok else (False, float("nan"))
+            orbit.append(OrbitRow(law, ap, studies.design_verdict(law), entry, cap, stat))
+
+    envelope = None
+    if envelope_pairs:
+        envelope = []
+        for law, ap, loiter, straight in envelope_pairs:
+            fl, fs = flown.get(loiter.key), flown.get(straight.key)
+            envelope.append(
+                studies.envelope_figures(
+                    law,
+                    ap,
+                    fl.log if fl else None,
+                    fs.log if fs else None,
+                    fl.status if fl else "missing",
+                    fs.status if fs else "missing",
+                )
+            )
+
+    res = Results(
+        results,
+        flown,
+        orbit,
+        envelope,
+        started,
+        git_commit(),
+        jobs,
+        only=only,
+    )
+    res.run_wall_s = sum(f.wall_s for f in flown.values())
+    res.wall_s = clock.elapsed()
+    return res
+
+
+def selection_keys() -> Sequence[str]:
+    return [e.key for e in EXPERIMENTS] + list(STUDIES)

@@ -1,0 +1,90 @@
+"""The README's comparison table, generated from ``docs/validation.md`` (never hand-copied).
+
+``docs/validation.md`` is the committed copy of the latest full ``yak54sim reproduce`` report;
+it needs the runs, so ``yak54sim docs`` cannot regenerate it (``yak54sim reproduce --docs``
+does). The README table is a pure function of that file: :func:`readme_text` is registered in
+``yak54sim.docs.PAGES``, so ``yak54sim docs`` rewrites the table between the markers and
+``yak54sim docs --check`` (and the test suite) fails when the README's table is stale.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+VALIDATION = Path("docs") / "validation.md"
+BEGIN = "<!-- reproduce-table:begin (generated from docs/validation.md; run `yak54sim docs`) -->"
+END = "<!-- reproduce-table:end -->"
+ROW_HEADER = ("experiment", "section", "figure", "quantity", "thesis", "ours", "band", "verdict")
+"""The per-chapter table header of the report (yak54sim/reproduce/report.py)."""
+COUNT_PREFIX = "**Inside the bands:**"
+
+
+def _cells(line: str) -> list[str]:
+    body = line.strip()
+    if body.startswith("|"):
+        body = body[1:]
+    if body.endswith("|") and not body.endswith("\\|"):
+        body = body[:-1]
+    return [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", body)]
+
+
+def parse_rows(markdown: str) -> list[dict[str, str]]:
+    """Every row of the report's per-chapter tables, as header -> cell."""
+    rows: list[dict[str, str]] = []
+    lines = markdown.splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("|") and tuple(_cells(lines[i])) == ROW_HEADER:
+            i += 2  # header and the |---| line
+            while i < len(lines) and lines[i].startswith("|"):
+                cells = _cells(lines[i])
+                if len(cells) == len(ROW_HEADER):
+                    rows.append(dict(zip(ROW_HEADER, cells, strict=True)))
+                i += 1
+            continue
+        i += 1
+    return rows
+
+
+def readme_table(markdown: str) -> str:
+    """The README section (between the markers, exclusive) for a validation report's text."""
+    rows = parse_rows(markdown)
+    if not rows:
+        return "No validation report is committed yet (`yak54sim reproduce --docs` writes one).\n"
+    head = next((ln for ln in markdown.splitlines() if ln.startswith(COUNT_PREFIX)), "")
+    prov = next((ln for ln in markdown.splitlines() if ln.startswith("Generated ")), "")
+    m = re.search(r"Generated (.+?) from commit `([^`]+)`", prov)
+    when = f" (run of {m.group(1)}, commit `{m.group(2)}`)" if m else ""
+    out = [
+        f"{head}{when}",
+        "",
+        "| experiment | section | quantity | thesis | yak54sim | verdict |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        cells = [r["experiment"], r["section"], r["quantity"], r["thesis"], r["ours"], r["verdict"]]
+        out.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    out += [
+        "",
+        "Every figure, the definitions, the bands and the causes of the disagreements: "
+        "[docs/validation.md](docs/validation.md).",
+    ]
+    return "\n".join(out) + "\n"
+
+
+def replace_section(readme: str, table: str) -> str:
+    """``readme`` with the text between BEGIN and END replaced by ``table``."""
+    a, b = readme.find(BEGIN), readme.find(END)
+    if a < 0 or b < a:
+        raise ValueError(f"README.md has no {BEGIN!r} ... {END!r} section")
+    return readme[: a + len(BEGIN)] + "\n" + table + readme[b:]
+
+
+def readme_text(root: Path = ROOT) -> str:
+    """README.md with its comparison table regenerated from docs/validation.md."""
+    readme = (root / "README.md").read_text(encoding="utf-8")
+    path = root / VALIDATION
+    markdown = path.read_text(encoding="utf-8") if path.is_file() else ""
+    return replace_section(readme, readme_table(markdown))

@@ -1,0 +1,516 @@
+"""The reproduction report (``report.md`` + self-contained ``report.html`` through
+``analysis.report.Report``), and ``docs/validation.md``, its committed copy without figures.
+
+Order: the headline count, the agreement bands (declared before the results), the method
+(every metric's definition, :data:`yak54sim.reproduce.metrics.DEFINITIONS`), a summary, one
+section per chapter (table, then the figures in the thesis's forms), the rows outside their
+bands with the backing runs, design conditions against outcomes, the orbit entered against its
+direction, bank overshoot and chattering of every law and autopilot, and how to rerun it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from analysis.report import Report
+from yak54sim.reproduce import bands, figures, metrics, studies
+from yak54sim.reproduce.experiments import CHAPTERS, RunSpec
+from yak54sim.reproduce.job import ExperimentResult, Results
+from yak54sim.reproduce.readme import COUNT_PREFIX, ROW_HEADER
+from yak54sim.reproduce.runner import logs_of, scenario_of
+
+TITLE = "Reproduction of the thesis's flight experiments"
+
+
+def _ours(value: float | bool | None, unit: str) -> str:
+    if value is None:
+        return "not run"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if math.isnan(value):
+        return "never"
+    if unit == "s" and abs(value) < 1:
+        return f"{value:.3f} s"
+    return f"{value:.1f} {unit}".replace(" -", "").strip()
+
+
+def _command(spec: RunSpec) -> str:
+    sets = " ".join(f"--set {k}={v}" for k, v in spec.changes)
+    return f"yak54sim run scenarios/thesis/{spec.scenario}.yaml {sets}".strip()
+
+
+def headline(res: Results) -> str:
+    e_in, e_n, r_in, r_n = res.counts()
+    scope = "" if not res.only else f" (selection --only {res.only})"
+    return (
+        f"{COUNT_PREFIX} {e_in} of {e_n} experiments (every banded figure inside), "
+        f"{r_in} of {r_n} banded figures{scope}."
+    )
+
+
+def _provenance(res: Results) -> str:
+    return (
+        f"Generated {res.started_utc} from commit `{res.commit}` by `yak54sim reproduce"
+        f"{' --only ' + res.only if res.only else ''} --jobs {res.jobs}`: {res.n_runs} runs, "
+        f"{res.run_wall_s:.0f} s of worker time, {res.wall_s:.0f} s of wall time for the runs "
+        "(the machine is shared; times vary from run to run)."
+    )
+
+
+def _bands(rep: Report) -> None:
+    rep.heading("Agreement bands (declared before the results)")
+    rep.paragraph(
+        "Fixed in `yak54sim/reproduce/bands.py` before any thesis experiment was flown and "
+        "never widened for one case. A thesis figure is 'about X', 'under X', 'a to b' or an "
+        "ordering of two laws; each kind has one rule."
+    )
+    rep.table(["quantity", "band", "rule"], bands.bands_table())
+
+
+def _method(rep: Report) -> None:
+    rep.heading("Method")
+    rep.paragraph(
+        "Each experiment is a scenario file under `scenarios/thesis/` reconstructed from the "
+        "thesis's text and figures; every choice the thesis leaves open (wind direction, "
+        "waypoints, initial heading, radii) is written with its reason in the file's comment. "
+        "All runs are the full chain (`sim.loop.run`: JSBSim YAK-54, servo, 100 Hz AHRS and 4 Hz "
+        "GPS with noise and latency, wind with light Dryden turbulence, the holds), seed 1, "
+        "with the law/autopilot pairing and the parameters the chapter states (the laws' "
+        "defaults are the thesis's tables, docs/equations.md). The wind is 4 m/s (6 m/s in "
+        "Chapter 5) from 30 deg, the only direction the thesis reports (section 4.4)."
+    )
+    rep.paragraph(
+        "Figures are read off our logs the way the thesis reads them off its flight plots: "
+        "cross-track and course from the logged guidance inputs (what the flight computer saw), "
+        "bank as commanded or as measured, aileron as commanded; the bank overshoot and the "
+        "roll-step time constant from the true bank. Each definition, written once here and "
+        "once in `yak54sim/reproduce/metrics.py`:"
+    )
+    rep.bullets([f"**{name}**: {text}" for name, text in metrics.DEFINITIONS])
+
+
+def _row_table(rep: Report, ers: list[ExperimentResult]) -> None:
+    rows = []
+    for er in ers:
+        e = er.exp
+        for r in er.rows:
+            ours = _ours(r.ours, r.row.unit)
+            if r.detail:
+                ours += f" ({r.detail})"
+            rows.append(
+                [
+                    e.key,
+                    e.section,
+                    e.figures,
+                    r.row.what,
+                    r.row.claim.text,
+                    ours,
+                    bands.band_text(r.row.claim),
+                    r.verdict,
+                ]
+            )
+    rep.table(list(ROW_HEADER), rows)
+
+
+def _status_lines(er: ExperimentResult) -> list[str]:
+    out = []
+    for role, (status, reason) in er.status.items():
+        if status != "completed":
+            out.append(f"{er.exp.key} ({role}): run {status}: {reason}")
+    return out
+
+
+def _manifold(spec: RunSpec):
+    try:
+        sc = scenario_of(spec)
+        from guidance.registry import make_law
+
+        law = make_law(sc.guidance.law, sc.guidance_overrides())
+        chi = law.manifold_chi_e(0.0)
+        return law.manifold_chi_e if math.isfinite(chi) else None
+    except Exception:  # a user law without a manifold
+        return None
+
+
+def _experiment_figures(rep: Report, er: ExperimentResult, res: Results) -> None:
+    e = er.exp
+    logs = logs_of(e.runs, res.flown)
+    if not logs:
+        rep.paragraph(f"No log for {e.key}: nothing to draw.")
+        return
+    labels = {role: spec.label for role, spec in e.runs.items()}
+    title = f"{e.title} (thesis {e.section}, Fig. {e.figures})"
+    if e.plots == "standard":
+        main = e.runs["main"]
+        for form, png, caption in figures.standard(logs["main"], title, _manifold(main)):
+            rep.figure(png, f"{e.key}-{form}", f"{e.key}: {caption} (thesis Fig. {e.figures})")
+    elif e.plots == "compare":
+        pairs: tuple[tuple[str, str], ...] = ()
+        if e.key == "ch4_flight_vs_sim":
+            pairs = (("flight circles", "sim circles"), ("flight large", "sim large"))
+        fig = figures.compare(logs, labels, title, sigma=e.key == "ch6_compare", pairs=pairs)
+        rep.figure(fig, f"{e.key}-compare", f"{e.key}: the runs overlaid (thesis Fig. {e.figures})")
+        if "main" in logs:
+            main = e.runs["main"]
+            png = dict((f, p) for f, p, _ in figures.standard(logs["main"], title, _manifold(main)))
+            rep.figure(
+                png["ground_track"],
+                f"{e.key}-ground_track",
+                f"{e.key}: ground track of the main run",
+            )
+    elif e.plots == "roll_step":
+        taus = None
+        if e.key.startswith("fig42"):
+            taus = {role: metrics.roll_time_constant(df, 3.0) for role, df in logs.items()}
+        fig = figures.roll_step(logs, labels, title, taus)
+        rep.figure(fig, f"{e.key}-roll_step", f"{e.key}: phi_ref, phi, delta_a, p, s_a")
+
+
+def _chapters(rep: Report, res: Results) -> None:
+    for ch, heading in CHAPTERS.items():
+        ers = [er for er in res.experiments if er.exp.chapter == ch]
+        if not ers:
+            continue
+        rep.heading(heading)
+        _row_table(rep, ers)
+        notes = [n for er in ers for n in er.exp.notes]
+        notes += [line for er in ers for line in _status_lines(er)]
+        if notes:
+            rep.bullets(notes)
+        for er in ers:
+            rep.heading(f"{er.exp.key}: {er.exp.title} (section {er.exp.section})", 3)
+            rep.paragraph(
+                "Scenario(s): "
+                + ", ".join(
+                    f"`{_command(s)}`" + (f" ({role})" if role != "main" else "")
+                    for role, s in er.exp.runs.items()
+                )
+                + f". Verdict: {er.verdict}."
+            )
+            _experiment_figures(rep, er, res)
+
+
+def _summary(rep: Report, res: Results) -> None:
+    rep.heading("Summary")
+    rows = []
+    for er in res.experiments:
+        banded = [r for r in er.rows if r.verdict != bands.NO_BAND]
+        inside = sum(r.verdict == bands.INSIDE for r in banded)
+        rows.append(
+            [
+                er.exp.chapter,
+                er.exp.key,
+                er.exp.section,
+                er.exp.figures,
+                f"{inside} of {len(banded)}",
+                er.verdict,
+            ]
+        )
+    rep.table(
+        ["chapter", "experiment", "section", "figures", "banded rows inside", "verdict"], rows
+    )
+
+
+def _outside(rep: Report, res: Results) -> list[str]:
+    """The outside rows with their backing; returns the pending backing commands."""
+    rep.heading("Outside the bands: likely causes and the runs that back them")
+    pending: list[str] = []
+    any_out = False
+    for er in res.experiments:
+        for i, r in enumerate(er.rows):
+            if r.verdict != bands.OUTSIDE:
+                continue
+            any_out = True
+            e = er.exp
+            rep.heading(f"{e.key}: {r.row.what}", 3)
+            rep.paragraph(
+                f"Thesis ({e.section}): {r.row.claim.text}; ours: {_ours(r.ours, r.row.unit)}"
+                f"{' (' + r.detail + ')' if r.detail else ''}; band "
+                f"{bands.band_text(r.row.claim)}. **Likely cause:** "
+                f"{er.conclusion.get(i, 'not examined')}."
+            )
+            rows = []
+            for b in er.backing.get(i, []):
+                spec = next(iter(e.runs.values())).with_changes(b.variant.changes)
+                if b.pending:
+                    pending.append(f"`{_command(spec)}` ({e.key}, {r.row.what})")
+                rows.append(
+                    [
+                        b.variant.cause,
+                        ", ".join(f"{k} = {v}" for k, v in b.variant.changes),
+                        "pending: " + b.pending if b.pending else _ours(b.ours, r.row.unit),
+                        b.verdict,
+                        f"`{_command(spec)}`",
+                    ]
+                )
+            if rows:
+                rep.table(["cause tested", "change", "ours", "verdict", "run"], rows)
+            if r.row.derivation is not None:
+                rep.bullets(r.row.derivation())
+    if not any_out:
+        rep.paragraph("No row is outside its band.")
+    return pending
+
+
+def _design(rep: Report, res: Results) -> None:
+    rep.heading("Design conditions against outcomes")
+    rep.paragraph(
+        "The design checker's verdict (`guidance.design.check(law, overrides)`, the conditions "
+        "the thesis states for each law: (3.18)/(3.24), (3.41)/(3.47), (2.30)-(2.32) and (4.15), "
+        "(6.22)/(6.3); the super-twisting autopilot's (2.38)-(2.42)) for the gains each run "
+        "uses, beside what the run did: the experiment's verdict and whether |y| came below the "
+        f"{metrics.CAPTURE_M:g} m capture threshold."
+    )
+    rows = []
+    for er in res.experiments:
+        logs = logs_of(er.exp.runs, res.flown)
+        for role, (g, a) in er.design.items():
+            df = logs.get(role)
+            if df is None or er.exp.plots == "roll_step":
+                cap = "-"
+            else:
+                t = metrics.capture_time(df)
+                cap = f"yes, {t:.1f} s" if math.isfinite(t) else "no"
+            rows.append([er.exp.key, role, g.text(), a.text(), er.verdict, cap])
+    rep.table(
+        ["experiment", "run", "guidance law", "roll autopilot", "flight verdict", "captured"], rows
+    )
+
+
+def _orbit(rep: Report, res: Results) -> None:
+    if res.orbit is None:
+        return
+    rep.heading("An orbit entered from outside against its direction")
+    rep.paragraph(
+        "`scenarios/thesis/orbit_entry_reversed.yaml`: a clockwise 300 m orbit entered 300 m "
+        "outside it, flying against its direction (chi_E = 170 deg), flown by every law with "
+        "its chapter's roll autopilot, with the thesis's chi_R_dot = V/R (`mission.chi_r_dot: "
+        "thesis`, the default) and with the projection point's rate (`projection`, "
+        "`guidance/path.py: projection_chi_r_dot`, Serret-Frenet kappa V cos(chi_E)/(1 - kappa "
+        "y)). With chi_R_dot = V/R the first-order laws feed forward (V/g) chi_R_dot = "
+        "V^2/(gR) = 0.37 of turn toward the orbit's direction while the aircraft must turn the "
+        "other way, against k_p = 0.42. The entry condition is (3.16) at the entry state with the "
+        "feed-forward's error (V/g)|chi_R_dot_ff - chi_R_dot_true| added to its uncertainty "
+        "(`yak54sim/reproduce/studies.py: entry_reachability`; it applies to the three "
+        "first-order laws); the checker column is `guidance.design.check`, whose conditions are "
+        "evaluated on straight legs."
+    )
+    rows = []
+    for o in res.orbit:
+
+        def ec(mode: str, o=o) -> str:
+            c = o.entry.get(mode)
+            if c is None:
+                return "n/a"
+            rel, word = (">", "holds") if c.holds else ("<=", "fails")
+            return f"{c.lhs:.3f} {rel} {c.rhs:.3f} ({word})"
+
+        def cap(mode: str, o=o) -> str:
+            ok, t = o.captured[mode]
+            if o.status[mode] != "completed":
+                return o.status[mode]
+            return f"yes, {t:.0f} s" if ok else "no"
+
+        rows.append(
+            [
+                o.law,
+                o.autopilot,
+                o.checker.text(),
+                ec("thesis"),
+                cap("thesis"),
+                ec("projection"),
+                cap("projection"),
+            ]
+        )
+    rep.table(
+        [
+            "law",
+            "autopilot",
+            "checker (straight legs)",
+            "entry (3.16), V/R",
+            "captures, V/R",
+            "entry (3.16), projection",
+            "captures, projection",
+        ],
+        rows,
+    )
+    logs = {}
+    labels = {}
+    for mode in studies.MODES:
+        spec = studies.orbit_spec("sigma_p", mode)
+        f = res.flown.get(spec.key)
+        if f is not None and f.log is not None:
+            logs[mode] = f.log
+            labels[mode] = f"sigma_p + sta, chi_r_dot: {mode}"
+    if logs:
+        rep.figure(
+            figures.tracks(logs, labels, "Orbit entered against its direction, sigma_p"),
+            "orbit_entry-tracks",
+            "sigma_p entering the orbit against its direction: chi_R_dot = V/R (left) and the "
+            "projection point's rate (right)",
+        )
+
+
+def _envelope(rep: Report, res: Results) -> None:
+    if res.envelope is None:
+        return
+    rep.heading("Bank overshoot and chattering, every law with every roll autopilot")
+    rep.paragraph(
+        f"Bank: the loiter `{studies.ENVELOPE_LOITER}` flown by each pair, true bank against "
+        f"phi_max = {metrics.PHI_MAX_DEG:g} deg. Chattering: the straight 200 m case "
+        f"`{studies.ENVELOPE_STRAIGHT}` ({studies.STRAIGHT_S:g} s) flown by each pair, the "
+        "chattering index of the aileron command from 10 s after capture to the end (sensor "
+        "noise on, light turbulence)."
+    )
+    rows = []
+    for f in res.envelope:
+        rows.append(
+            [
+                f.law,
+                f.autopilot,
+                f.loiter_status,
+                f.max_phi_deg,
+                f.overshoot_deg,
+                f.time_over_s,
+                f.straight_status,
+                f.chatter.tv_dps,
+                f.chatter.dominant_hz,
+            ]
+        )
+    rep.table(
+        [
+            "law",
+            "roll autopilot",
+            "loiter",
+            "max true |phi| deg",
+            "past 45 deg, deg",
+            "time past 45 deg, s",
+            "straight",
+            "delta_a TV deg/s",
+            "dominant Hz",
+        ],
+        rows,
+    )
+    rep.paragraph("What the thesis says about the same things:")
+    rep.bullets([f'{sec}: "{q}"' for sec, q in studies.THESIS_QUOTES])
+    rep.paragraph(_envelope_answer(res.envelope))
+
+
+def _envelope_answer(env: list[studies.EnvelopeFigures]) -> str:
+    done = [f for f in env if math.isfinite(f.max_phi_deg)]
+    over = [f for f in done if f.overshoot_deg > 0.0]
+    worst = max(done, key=lambda f: f.overshoot_deg) if done else None
+    by_ap: dict[str, list[float]] = {}
+    for f in env:
+        if math.isfinite(f.chatter.tv_dps):
+            by_ap.setdefault(f.autopilot, []).append(f.chatter.tv_dps)
+    parts = [
+        f"The true bank passes phi_max = {metrics.PHI_MAX_DEG:g} deg in {len(over)} of "
+        f"{len(done)} pairs"
+        + (
+            f" (most: {worst.law} + {worst.autopilot}, {worst.max_phi_deg:.1f} deg)"
+            if worst is not None and over
+            else ""
+        )
+        + ": the laws bound the commanded bank, not the flown one, which lags and overshoots "
+        "the command in turn entries. The thesis claims phi <= 45 deg for PIGC (5.3.2) and the "
+        "3-D manifold (6.4.3), and its flights' peaks are stated as 'less than 45 deg'; with "
+        "its figures' resolution a 1-2 deg excursion would not show."
+    ]
+    for ap, vals in sorted(by_ap.items()):
+        parts.append(
+            f"{ap}: aileron total variation {np.median(vals):.1f} deg/s (median over the laws; "
+            f"{min(vals):.1f} to {max(vals):.1f})"
+        )
+    parts.append(
+        "The thesis's flights show the same kind of aileron activity with STA ('some chattering "
+        "/ higher frequency fluctuations', 3.4.1.1, which it attributes to the super-twisting "
+        "controller and the engine's vibration); its Appendix B simulation shows the first-order "
+        "SMC chattering and STA smooth, as ours does on the roll step."
+    )
+    return ". ".join(parts) + "."
+
+
+def _pending(rep: Report, pending: list[str]) -> None:
+    rep.heading("Backing runs pending")
+    if not pending:
+        rep.paragraph("None: every backing run was flown.")
+        return
+    rep.paragraph(
+        "These backing runs need the `plant:` scenario section (`plant.cy0`, "
+        "sim/plant_params.py), which this build's scenario schema does not have yet; once it "
+        "does, `yak54sim reproduce` flies them and reports their figures in the tables above. "
+        "The runs:"
+    )
+    rep.bullets(sorted(set(pending)))
+
+
+def _rerun(rep: Report, res: Results) -> None:
+    rep.heading("Rerun")
+    rep.bullets(
+        [
+            "`yak54sim reproduce --out runs/reproduce --jobs 2`: every experiment, the backing "
+            "runs and the studies; `--only 'ch3_*,appb_*'` selects by key (fnmatch patterns, "
+            "comma-separated; the studies are `orbit_entry` and `envelope`).",
+            "`yak54sim reproduce --docs` also writes `docs/validation.md` (this report without "
+            "its figures) and regenerates the README's comparison table from it.",
+            "One experiment's run: the `yak54sim run` command shown under it (same log, byte "
+            "for byte, for the same scenario and seed).",
+        ]
+    )
+
+
+def build(res: Results) -> tuple[Report, Report]:
+    """(the full report, the figure-free copy for docs/validation.md)."""
+    rep = Report(TITLE)
+    rep.paragraph(headline(res))
+    rep.paragraph(_provenance(res))
+    _bands(rep)
+    _method(rep)
+    _summary(rep, res)
+    _chapters(rep, res)
+    pending = _outside(rep, res)
+    _design(rep, res)
+    _orbit(rep, res)
+    _envelope(rep, res)
+    _pending(rep, pending)
+    _rerun(rep, res)
+    doc = Report(TITLE, [b for b in rep.blocks if b[0] != "figure"])
+    doc.blocks.insert(
+        2,
+        (
+            "paragraph",
+            "This is the committed copy of the report, without its figures; "
+            "`yak54sim reproduce` writes the full report with the figures (report.md and a "
+            "self-contained report.html).",
+        ),
+    )
+    return rep, doc
+
+
+def experiment_rows(res: Results) -> list[dict[str, Any]]:
+    """Every row as plain data (report's results.json)."""
+    out = []
+    for er in res.experiments:
+        for i, r in enumerate(er.rows):
+            ours = r.ours
+            if isinstance(ours, float) and not math.isfinite(ours):
+                ours = None
+            out.append(
+                {
+                    "experiment": er.exp.key,
+                    "section": er.exp.section,
+                    "figures": er.exp.figures,
+                    "quantity": r.row.what,
+                    "thesis": r.row.claim.text,
+                    "ours": ours,
+                    "unit": r.row.unit,
+                    "detail": r.detail,
+                    "verdict": r.verdict,
+                    "cause": er.conclusion.get(i),
+                }
+            )
+    return out

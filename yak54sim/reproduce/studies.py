@@ -1,0 +1,283 @@
+"""The reproduction's studies beside the thesis's experiments (issue 11, items 4 and 5).
+
+* :func:`design_verdict`: the design checker's verdict (``guidance.design.check``) for the gains a
+  run uses, to set beside what the flight did.
+* The orbit entered from outside against its direction (:data:`ORBIT_LAWS`): every law with
+  its chapter's autopilot, with the thesis's chi_R_dot = V/R and with the projection point's
+  rate (``mission.chi_r_dot: projection``); :func:`entry_reachability` is the reachability
+  condition (3.16) evaluated at the entry state with the feed-forward's error added to its
+  uncertainty, for the three first-order laws it applies to.
+* Bank overshoot and chattering of every law with every roll autopilot (:func:`envelope_specs`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from core.constants import G_MPS2
+from yak54sim.reproduce import metrics as mt
+from yak54sim.reproduce.experiments import RunSpec
+
+LAWS = ("sigma_z", "sigma_p", "sigma_c", "rta", "pigc", "manifold3d", "pd", "l1")
+AUTOPILOTS = ("lead_lag", "smc1", "sta")
+ORBIT_LAWS: dict[str, str] = {
+    "sigma_z": "sta",
+    "sigma_p": "sta",
+    "sigma_c": "sta",
+    "rta": "lead_lag",
+    "pigc": "sta",
+    "manifold3d": "sta",
+    "pd": "sta",
+    "l1": "sta",
+}
+"""Law -> its chapter's roll autopilot (Chapter 3 and 5-6: STA; Chapter 4: lead-lag; the
+baselines fly with STA)."""
+ORBIT_SCENARIO = "orbit_entry_reversed"
+MODES = ("thesis", "projection")
+
+
+# --------------------------------------------------------------------------------------------
+# design checker
+
+
+@dataclass(frozen=True)
+class DesignVerdict:
+    """The checker's verdict for one law (or autopilot) and parameter set."""
+
+    name: str
+    passed: bool | None
+    """None: the checker has no conditions for it."""
+    failed: tuple[str, ...] = ()
+    note: str = ""
+
+    def text(self) -> str:
+        if self.passed is None:
+            return f"{self.name}: no conditions"
+        if self.passed:
+            return f"{self.name}: pass"
+        return f"{self.name}: FAIL {', '.join(self.failed)}"
+
+
+def _from_report(name: str, rep: Any) -> DesignVerdict:
+    failed = tuple(dict.fromkeys(c.equation for c in rep.conditions if c.gating and not c.passed))
+    return DesignVerdict(name, bool(rep.passed), failed)
+
+
+def design_verdict(law: str, overrides: Mapping[str, Any] | None = None) -> DesignVerdict:
+    """``guidance.design.check(law, overrides)`` as a verdict."""
+    from guidance.design import DesignInputError, check
+
+    try:
+        return _from_report(law, check(law, dict(overrides or {})))
+    except DesignInputError as exc:
+        return DesignVerdict(law, None, (), str(exc))
+
+
+def autopilot_verdict(name: str, overrides: Mapping[str, Any] | None = None) -> DesignVerdict:
+    """The roll autopilot's conditions (the sta check), through the checker's public function:
+    ``autopilot.design.check`` where the checker has moved it, else ``guidance.design.check``."""
+    try:
+        from autopilot import design as ap_design  # type: ignore[attr-defined]
+    except ImportError:
+        ap_design = None
+    if ap_design is not None and hasattr(ap_design, "check"):
+        try:
+            return _from_report(name, ap_design.check(name, dict(overrides or {})))
+        except (KeyError, ValueError) as exc:
+            return DesignVerdict(name, None, (), str(exc))
+    return design_verdict(name, overrides)
+
+
+# --------------------------------------------------------------------------------------------
+# orbit entered against its direction
+
+
+def orbit_spec(law: str, mode: str) -> RunSpec:
+    return RunSpec(
+        ORBIT_SCENARIO,
+        (
+            ("guidance.law", law),
+            ("autopilot.roll.law", ORBIT_LAWS[law]),
+            ("mission.chi_r_dot", mode),
+        ),
+        label=f"{law}, chi_r_dot {mode}",
+    )
+
+
+def orbit_specs() -> list[RunSpec]:
+    return [orbit_spec(law, mode) for law in ORBIT_LAWS for mode in MODES]
+
+
+def _manifold(law: str, p: Any) -> tuple[Any, Any, float, float]:
+    """(m(y), m'(y), k, eps) of a first-order law sigma = chi_E + m(y)."""
+    if law == "sigma_p":
+        return (
+            lambda y: p.alpha2 * math.erf(p.beta2 * y),
+            lambda y: 2 * p.alpha2 * p.beta2 * math.exp(-((p.beta2 * y) ** 2)) / math.sqrt(math.pi),
+            p.k_p,
+            p.eps_p,
+        )
+    if law == "sigma_z":
+        return (
+            lambda y: p.alpha1 * math.atan(p.beta1 * y),
+            lambda y: p.alpha1 * p.beta1 / (1 + (p.beta1 * y) ** 2),
+            p.k_z,
+            p.eps_z,
+        )
+    if law == "sigma_c":
+        return (
+            lambda y: p.alpha3 * y / (abs(y) + p.beta3),
+            lambda y: p.alpha3 * p.beta3 / (abs(y) + p.beta3) ** 2,
+            p.k_c,
+            p.eps_c,
+        )
+    raise KeyError(law)
+
+
+@dataclass(frozen=True)
+class EntryCondition:
+    """(3.16) at the entry state: lhs = k sigma/(|sigma| + eps) > rhs = the uncertainty."""
+
+    lhs: float
+    rhs: float
+    ff_error: float
+    """(V/g) |chi_R_dot fed forward - chi_R_dot of the projection point| (tan phi units)."""
+    holds: bool
+
+
+def entry_reachability(
+    law: str,
+    mode: str,
+    y_m: float,
+    chi_e_rad: float,
+    v_mps: float,
+    radius_m: float,
+    clockwise: bool = True,
+) -> EntryCondition | None:
+    """Reachability (3.16) of a first-order law at an orbit-entry state (None: not such a law).
+
+    Along (2.50) with the law (3.8)-type u = (V/g) chi_R_dot_ff - (V^2/g) m'(y) sin(chi_E)
+    - k sat(sigma) and the path's true chi_R_dot (the projection point's rate, lam V cos(chi_E)
+    / d), sigma_dot = chi_R_dot_ff - chi_R_dot_true - (g/V) k sat(sigma) (+ the velocity
+    uncertainty of (3.15)); sigma sigma_dot < 0 needs k sat(sigma) > (V/g)|ff error| +
+    ((1+u)^2 - 1)(V^2/g) m'(y)|sin(chi_E)|, the condition (3.16) with the feed-forward's error
+    added. The thesis's chi_R_dot = V/R is exact only on the circle flying along it.
+    """
+    from guidance.base import wrap_sliding
+    from guidance.path import projection_chi_r_dot
+    from guidance.registry import params_class
+
+    try:
+        p = params_class(law)()
+        m, dm, k, eps = _manifold(law, p)
+    except KeyError:
+        return None
+    lam = 1.0 if clockwise else -1.0
+    kappa = lam / radius_m
+    true_rate = projection_chi_r_dot(kappa, v_mps, chi_e_rad, y_m)
+    ff = kappa * v_mps if mode == "thesis" else true_rate
+    sigma = wrap_sliding(chi_e_rad + m(y_m))
+    lhs = k * abs(sigma) / (abs(sigma) + eps)
+    ff_err = v_mps / G_MPS2 * abs(ff - true_rate)
+    dv2 = (1.0 + p.v_uncertainty) ** 2 - 1.0
+    rhs = ff_err + dv2 * v_mps**2 / G_MPS2 * dm(y_m) * abs(math.sin(chi_e_rad))
+    return EntryCondition(lhs, rhs, ff_err, lhs > rhs)
+
+
+def entry_state(df: pd.DataFrame) -> tuple[float, float, float]:
+    """(y_m, chi_e_rad, ground speed) at the start of a run, true state."""
+    r = df.iloc[0]
+    return float(r["true_y_m"]), float(r["true_chi_e_rad"]), float(r["true_ground_speed_mps"])
+
+
+# --------------------------------------------------------------------------------------------
+# bank overshoot and chattering, every law x every roll autopilot
+
+ENVELOPE_LOITER = "ch3_sigma_p_loiter"
+ENVELOPE_STRAIGHT = "ch3_sigma_p_small"
+STRAIGHT_S = 90.0
+
+
+def envelope_specs(law: str, autopilot: str) -> tuple[RunSpec, RunSpec]:
+    """(loiter run for the bank overshoot, straight run for chattering after capture)."""
+    swap = (("guidance.law", law), ("autopilot.roll.law", autopilot))
+    return (
+        RunSpec(ENVELOPE_LOITER, swap, label=f"{law} + {autopilot}, loiter"),
+        RunSpec(ENVELOPE_STRAIGHT, swap + (("duration_s", STRAIGHT_S),), label="straight"),
+    )
+
+
+@dataclass(frozen=True)
+class EnvelopeFigures:
+    law: str
+    autopilot: str
+    loiter_status: str
+    max_phi_deg: float
+    overshoot_deg: float
+    time_over_s: float
+    """Time the true |phi| spends above phi_max (s)."""
+    straight_status: str
+    chatter: mt.Chattering
+
+
+def envelope_figures(
+    law: str,
+    autopilot: str,
+    loiter: pd.DataFrame | None,
+    straight: pd.DataFrame | None,
+    loiter_status: str,
+    straight_status: str,
+) -> EnvelopeFigures:
+    if loiter is not None and len(loiter):
+        phi = np.abs(loiter["true_phi_rad"].to_numpy())
+        dt = float(np.median(np.diff(loiter["t_s"].to_numpy())))
+        mx = float(phi.max()) * 180.0 / math.pi
+        over = float(np.sum(phi > math.radians(mt.PHI_MAX_DEG))) * dt
+        osh = mt.bank_overshoot_deg(loiter)
+    else:
+        mx = osh = over = math.nan
+    if straight is not None and len(straight):
+        t_cap = mt.capture_time(straight)
+        ch = (
+            mt.chattering(straight, mt.Window(t_cap + mt.SETTLE_S))
+            if math.isfinite(t_cap)
+            else mt.Chattering(math.nan, math.nan, 0.0)
+        )
+    else:
+        ch = mt.Chattering(math.nan, math.nan, 0.0)
+    return EnvelopeFigures(law, autopilot, loiter_status, mx, osh, over, straight_status, ch)
+
+
+THESIS_QUOTES: tuple[tuple[str, str], ...] = (
+    (
+        "5.3.2",
+        "Due to the logic explained in Section 5.2.1.1, phi is bounded, i.e., phi <= 45 deg.",
+    ),
+    (
+        "6.4.3",
+        "The maximum roll angle of the vehicle while following Mission-1 is less than 45 deg.",
+    ),
+    (
+        "3.4.1.1",
+        "some chattering / higher frequency fluctuations in the aileron command is visible. This "
+        "is mainly due to two reasons: firstly the autopilot loop is based on a super twisting "
+        "HOSM controller ... Secondly the piston engine of the UAV also generates vibrations",
+    ),
+    ("B.2", "Considerable chattering can be observed in Figure B.1 for the case of 1st order SMC."),
+    (
+        "4.4",
+        "In flight due to engine vibration, noise is present in the sensors as evident in "
+        "Figure 4.19, Figure 4.20 and Figure 4.23.",
+    ),
+    (
+        "5.4",
+        "the relative degree for the guidance scheme needs to be improved as higher the relative "
+        "degree more noisy are the control channels.",
+    ),
+)

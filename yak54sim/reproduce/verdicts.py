@@ -1,0 +1,176 @@
+"""Rows against their bands, and the backing runs that test the cause of a disagreement.
+
+Every experiment with a row outside its band is flown again with one cause changed at a time:
+
+* the wind direction, unknown for most flights: a small sweep of ``WIND_FROM_DEG`` around the
+  chosen 30 deg (every 60 deg);
+* plant uncertainty: the side force of section 4.4 removed (``plant.cy0: 0``), the one plant
+  figure the thesis itself fitted to its flights; it needs the ``plant:`` scenario section,
+  and a build without it lists the run as pending;
+* the experiment's own candidates (an initial heading the text does not give, the step size of
+  Figure 4.2), from the experiment table.
+
+Each backing value is held to the same band as the row it backs; nothing is widened.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import pandas as pd
+
+from yak54sim.reproduce import bands
+from yak54sim.reproduce.experiments import Experiment, Row, RunSpec, Variant
+from yak54sim.reproduce.runner import Flown, PendingKey, logs_of, scenario_of
+
+WIND_FROM_DEG = (90.0, 150.0, 210.0, 270.0, 330.0)
+"""Wind directions of the backing sweep (the scenarios' own is 30 deg)."""
+PLANT_VARIANT = Variant("cy0_0", "plant uncertainty", (("plant.cy0", 0.0),))
+
+
+@dataclass(frozen=True)
+class RowResult:
+    """One row of an experiment evaluated on our runs."""
+
+    row: Row
+    ours: float | bool | None
+    detail: str
+    verdict: str
+
+
+def evaluate(exp: Experiment, logs: Mapping[str, pd.DataFrame]) -> list[RowResult]:
+    """Every row of ``exp`` on the logs by role (a missing role gives ``not run``)."""
+    out = []
+    for row in exp.rows:
+        try:
+            ours = row.measure(logs)
+        except KeyError:
+            out.append(RowResult(row, None, "run missing", bands.NOT_RUN))
+            continue
+        detail = ""
+        if row.detail is not None:
+            try:
+                detail = row.detail(logs)
+            except KeyError:
+                detail = ""
+        out.append(RowResult(row, ours, detail, bands.verdict(row.claim, ours)))
+    return out
+
+
+def experiment_verdict(results: list[RowResult]) -> str:
+    """``inside`` when every banded row is inside, ``OUTSIDE`` when one is not, ``no band``
+    when it has no banded row, ``not run`` when a banded row could not be computed."""
+    banded = [r for r in results if r.verdict != bands.NO_BAND]
+    if not banded:
+        return bands.NO_BAND
+    if any(r.verdict == bands.NOT_RUN for r in banded):
+        return bands.NOT_RUN
+    return bands.INSIDE if all(r.verdict == bands.INSIDE for r in banded) else bands.OUTSIDE
+
+
+def variants_for(exp: Experiment) -> list[Variant]:
+    """The backing variants of an experiment: its own, the wind sweep, the plant run."""
+    wind = [
+        Variant(f"wind{int(d)}", "wind direction", (("wind.from_deg", d),)) for d in WIND_FROM_DEG
+    ]
+    # roll steps fly without wind: the wind sweep does not apply to them
+    if exp.plots == "roll_step":
+        wind = []
+    return list(exp.variants) + wind + [PLANT_VARIANT]
+
+
+def variant_roles(exp: Experiment, variant: Variant) -> dict[str, RunSpec]:
+    return {role: spec.with_changes(variant.changes) for role, spec in exp.runs.items()}
+
+
+def pending_reason(exp: Experiment, variant: Variant) -> str | None:
+    """Why a variant cannot be flown in this build (None: it can)."""
+    for spec in variant_roles(exp, variant).values():
+        try:
+            scenario_of(spec)
+        except PendingKey as exc:
+            return str(exc).split(":")[0]
+    return None
+
+
+@dataclass(frozen=True)
+class Backing:
+    """A backing variant's value for one outside row."""
+
+    variant: Variant
+    ours: float | bool | None
+    verdict: str
+    pending: str | None = None
+    status: str = "completed"
+
+
+def back(
+    exp: Experiment,
+    row: Row,
+    flown: Mapping[str, Flown],
+) -> list[Backing]:
+    """The row re-measured on every backing variant (pending ones marked)."""
+    out = []
+    for v in variants_for(exp):
+        pend = pending_reason(exp, v)
+        if pend is not None:
+            out.append(Backing(v, None, bands.NOT_RUN, pending=pend))
+            continue
+        roles = variant_roles(exp, v)
+        logs = logs_of(roles, flown)
+        statuses = {flown[s.key].status for s in roles.values() if s.key in flown}
+        try:
+            ours = row.measure(logs)
+        except KeyError:
+            out.append(Backing(v, None, bands.NOT_RUN, status=",".join(sorted(statuses))))
+            continue
+        out.append(
+            Backing(v, ours, bands.verdict(row.claim, ours), status=",".join(sorted(statuses)))
+        )
+    return out
+
+
+def conclusion(exp: Experiment, row: Row, backing: list[Backing]) -> str:
+    """The likely cause, stated from the backing runs (and the derivation where there is one)."""
+    parts = []
+    inside = [b for b in backing if b.verdict == bands.INSIDE]
+    own = [b for b in inside if b.variant.cause not in ("wind direction", "plant uncertainty")]
+    wind = [b for b in inside if b.variant.cause == "wind direction"]
+    plant = [b for b in backing if b.variant.cause == "plant uncertainty"]
+    if own:
+        causes = sorted({b.variant.cause for b in own})
+        parts.append(
+            f"{' / '.join(causes)}: inside with "
+            + ", ".join(f"{b.variant.name} ({fmt(b.ours)})" for b in own)
+        )
+    if wind:
+        parts.append(
+            "unknown wind direction: inside with the wind from "
+            + ", ".join(f"{b.variant.changes[0][1]:g} deg ({fmt(b.ours)})" for b in wind)
+        )
+    if plant and plant[0].verdict == bands.INSIDE:
+        parts.append(f"plant uncertainty: inside with Cy0 = 0 ({fmt(plant[0].ours)})")
+    if row.derivation is not None and not own:
+        parts.append("thesis inconsistency: see the arithmetic")
+    if not parts:
+        tested = sorted({b.variant.cause for b in backing if b.pending is None})
+        text = "not explained by " + (", ".join(tested) if tested else "any backing run")
+        if plant and plant[0].pending:
+            text += "; the plant run (Cy0 = 0) is pending"
+        return text
+    if plant and plant[0].pending:
+        parts.append("the plant run (Cy0 = 0) is pending")
+    return "; ".join(parts)
+
+
+def fmt(value: float | bool | None, unit: str = "") -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if math.isnan(value):
+        return "never"
+    text = f"{value:.3g}" if abs(value) < 1 else f"{value:.1f}"
+    return f"{text} {unit}".strip()
