@@ -13,8 +13,9 @@ A mission is one of
 400 m circle to a 250 m circle in flight, Figure 3.11). From the north/east position and ground
 velocity it returns the cross-track error ``y`` (positive to the RIGHT of the path direction,
 Figure 2.6), the reference course ``chi_R``, its rate ``chi_R_dot`` (+-V/R on arcs, 0 on lines,
-V the ground speed, (2.50); optionally the projection point's rate, ``chi_r_dot="projection"``), the intercept course ``chi_E = chi - chi_R`` wrapped to (-pi, pi]
-(section 2.3.2.1), the signed curvature, the active leg and the distance to the next switch.
+V the ground speed, (2.50); optionally the projection point's rate, ``chi_r_dot="projection"``),
+the intercept course ``chi_E = chi - chi_R`` wrapped to (-pi, pi] (section 2.3.2.1), the
+signed curvature, the active leg and the distance to the next switch.
 
 Geometry (all in the north/east plane, metres, angles from north towards east):
 

@@ -22,6 +22,8 @@ PAGES: dict[str, str] = {
     "docs/scenarios.md": "sim.scenario:schema_markdown",
     "docs/log-format.md": "sim.log:markdown_doc",
     "docs/sweeps.md": "yak54sim.sweep.doc:markdown",
+    # the comparison table only (between its markers), from the committed docs/validation.md
+    "README.md": "yak54sim.reproduce.readme:readme_text",
 }
 """Generated page -> ``module:function`` returning its text."""
 

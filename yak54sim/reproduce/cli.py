@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -56,8 +57,9 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim reproduce") ->
         if not args.quiet:
             print(f"[{k}/{n}] {f.key}: {f.status} ({f.wall_s:.1f} s)", file=sys.stderr)
 
+    started = time.perf_counter()
     res = job.reproduce(args.only, jobs, progress)
-    full, doc = report.build(res)
+    full, doc = report.build(res, started)
     try:
         args.out.mkdir(parents=True, exist_ok=True)
         md, page = full.write(args.out)

@@ -130,6 +130,18 @@ def steady_detail(role: str = "main", phase: int | None = None, leg: int | None 
     return f
 
 
+def steady_side(role: str = "main", phase: int | None = None, leg: int | None = None):
+    """Detail: the signed median of y in the steady window (the side of a steady offset)."""
+
+    def f(L: Logs) -> str:
+        w = mt.steady_window(L[role], _w(L[role], phase, leg))
+        if not len(w):
+            return ""
+        return f"steady median y = {float(np.median(w['y_m'])):+.1f} m (start at y > 0)"
+
+    return f
+
+
 def steady_chi(role: str = "main", phase: int | None = None) -> Callable:
     return lambda L: mt.steady_chi_e_deg(L[role], _w(L[role], phase))
 
@@ -362,6 +374,18 @@ HEADINGS_OTHER = (
     Variant("course45", "initial heading", (("initial.course_deg", 45.0),)),
 )
 """For the 45 deg intercept starts: parallel, and 45 deg away instead of toward the path."""
+HEADING_TOWARD = (Variant("course315", "initial heading", (("initial.course_deg", 315.0),)),)
+"""A 45 deg intercept toward a northbound path for an aircraft east of it."""
+LOITER_VARIANTS = (
+    Variant("lead0.75", "corner switching", (("mission.switch_lead_s", 0.75),)),
+    Variant("fillet300", "loiter geometry", (("mission.waypoints.fillet_radius_m", 300.0),)),
+)
+"""Loiters: the thesis switches legs 'when the distance to the next waypoint reduces to a
+certain threshold' without giving it: a switch 0.75 s of ground speed before the fillet's
+tangent point (scenarios/loiter.yaml's anticipation) instead of at it; and the corner radius,
+not given either: 300 m instead of 200 m."""
+SMALLER_ENTRY = (Variant("entry50", "initial error", (("initial.east_m", -550.0),)),)
+"""Circle captures: 50 m outside instead of 100 m (the initial error is not given)."""
 
 
 def _one(scenario: str) -> dict[str, RunSpec]:
@@ -455,6 +479,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             ),
             Row("peak commanded bank", below("bank", 42.0, "< ~42 deg"), "deg", peak(PHI_REF)),
         ),
+        variants=LOITER_VARIANTS,
     ),
     # ---------------------------------------------------------------- Chapter 3, sigma_c
     Experiment(
@@ -481,7 +506,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 y_at_change(phase=1),
             ),
         ),
-        variants=HEADINGS_AWAY,
+        variants=HEADINGS_AWAY + HEADING_TOWARD,
     ),
     Experiment(
         "ch3_sigma_c_curved",
@@ -514,6 +539,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
         "3.19-3.20",
         _one("ch3_sigma_c_loiter"),
         (Row("peak commanded bank", about("bank", 35.0, "~35 deg"), "deg", peak(PHI_REF)),),
+        variants=LOITER_VARIANTS,
     ),
     # ---------------------------------------------------------------- Chapter 4, rta
     Experiment(
@@ -573,6 +599,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
         "4.14-4.15",
         _one("ch4_rta_loiter"),
         (Row("peak commanded bank", below("bank", 30.0, "< 30 deg"), "deg", peak(PHI_REF)),),
+        variants=LOITER_VARIANTS,
     ),
     Experiment(
         "ch4_flight_vs_sim",
@@ -644,6 +671,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 below("distance", 0.0, "none"),
                 "m",
                 overshoot(leg=0),
+                steady_side(leg=0),
             ),
         ),
     ),
@@ -681,6 +709,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             ),
             Row("peak bank", below("bank", 42.0, "< ~42 deg"), "deg", peak(PHI)),
         ),
+        variants=LOITER_VARIANTS,
     ),
     Experiment(
         "ch5_compare_small",
@@ -787,6 +816,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             ),
         ),
         plots="compare",
+        variants=SMALLER_ENTRY,
     ),
     # ---------------------------------------------------------------- Chapter 6, manifold3d
     Experiment(
@@ -869,6 +899,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             ),
             Row("peak commanded bank", below("bank", 42.0, "< 42 deg"), "deg", peak(PHI_REF)),
         ),
+        variants=LOITER_VARIANTS,
     ),
     Experiment(
         "ch6_compare",

@@ -63,6 +63,8 @@ class Results:
     wall_s: float = 0.0
     run_wall_s: float = 0.0
     only: str | None = None
+    cores: int = 0
+    """Cores this process may use (the pool's default)."""
 
     @property
     def n_runs(self) -> int:
@@ -145,13 +147,13 @@ def reproduce(
     specs: list[RunSpec] = [s for e in exps for s in e.runs.values()]
     if "orbit_entry" in sts:
         specs += studies.orbit_specs()
-    envelope_pairs: list[tuple[str, str, RunSpec, RunSpec]] = []
+    envelope_runs: list[tuple[str, str, tuple[RunSpec, RunSpec, RunSpec]]] = []
     if "envelope" in sts:
         for law in studies.LAWS:
             for ap in studies.AUTOPILOTS:
-                loiter, straight = studies.envelope_specs(law, ap)
-                envelope_pairs.append((law, ap, loiter, straight))
-                specs += [loiter, straight]
+                trio = studies.envelope_specs(law, ap)
+                envelope_runs.append((law, ap, trio))
+                specs += list(trio)
     flown = fly(specs, jobs, on_done)
 
     results: list[ExperimentResult] = []
@@ -203,20 +205,13 @@ def reproduce(
             orbit.append(OrbitRow(law, ap, studies.design_verdict(law), entry, cap, stat))
 
     envelope = None
-    if envelope_pairs:
+    if envelope_runs:
         envelope = []
-        for law, ap, loiter, straight in envelope_pairs:
-            fl, fs = flown.get(loiter.key), flown.get(straight.key)
-            envelope.append(
-                studies.envelope_figures(
-                    law,
-                    ap,
-                    fl.log if fl else None,
-                    fs.log if fs else None,
-                    fl.status if fl else "missing",
-                    fs.status if fs else "missing",
-                )
-            )
+        for law, ap, trio in envelope_runs:
+            got = [flown.get(spec.key) for spec in trio]
+            logs = tuple(f.log if f is not None else None for f in got)
+            stats = tuple(f.status if f is not None else "missing" for f in got)
+            envelope.append(studies.envelope_figures(law, ap, logs, stats))
 
     res = Results(
         results,
@@ -228,6 +223,9 @@ def reproduce(
         jobs,
         only=only,
     )
+    from yak54sim.sweep.pool import default_workers
+
+    res.cores = default_workers()
     res.run_wall_s = sum(f.wall_s for f in flown.values())
     res.wall_s = clock.elapsed()
     return res

@@ -56,7 +56,11 @@ def readme_table(markdown: str) -> str:
     head = next((ln for ln in markdown.splitlines() if ln.startswith(COUNT_PREFIX)), "")
     prov = next((ln for ln in markdown.splitlines() if ln.startswith("Generated ")), "")
     m = re.search(r"Generated (.+?) from commit `([^`]+)`", prov)
-    when = f" (run of {m.group(1)}, commit `{m.group(2)}`)" if m else ""
+    took = re.search(r"(\d+) runs, .*?(\d+) s of wall time in all", prov)
+    when = f" (run of {m.group(1)}, commit `{m.group(2)}`" if m else ""
+    if m and took:
+        when += f"; {took.group(1)} runs in {took.group(2)} s of wall time"
+    when += ")" if m else ""
     out = [
         f"{head}{when}",
         "",

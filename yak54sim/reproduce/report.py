@@ -11,6 +11,7 @@ direction, bank overshoot and chattering of every law and autopilot, and how to 
 from __future__ import annotations
 
 import math
+import time
 from typing import Any
 
 import numpy as np
@@ -51,12 +52,13 @@ def headline(res: Results) -> str:
     )
 
 
-def _provenance(res: Results) -> str:
+def _provenance(res: Results, total_s: float) -> str:
     return (
         f"Generated {res.started_utc} from commit `{res.commit}` by `yak54sim reproduce"
-        f"{' --only ' + res.only if res.only else ''} --jobs {res.jobs}`: {res.n_runs} runs, "
-        f"{res.run_wall_s:.0f} s of worker time, {res.wall_s:.0f} s of wall time for the runs "
-        "(the machine is shared; times vary from run to run)."
+        f"{' --only ' + res.only if res.only else ''} --jobs {res.jobs}` on "
+        f"{res.cores} cores: {res.n_runs} runs, {res.run_wall_s:.0f} s of worker time, "
+        f"{res.wall_s:.0f} s of wall time for the runs, {total_s:.0f} s of wall time in all "
+        "with the figures (the machine may be shared; times vary from run to run)."
     )
 
 
@@ -142,7 +144,7 @@ def _experiment_figures(rep: Report, er: ExperimentResult, res: Results) -> None
         rep.paragraph(f"No log for {e.key}: nothing to draw.")
         return
     labels = {role: spec.label for role, spec in e.runs.items()}
-    title = f"{e.title} (thesis {e.section}, Fig. {e.figures})"
+    title = f"{e.key} (thesis {e.section}, Fig. {e.figures})"
     if e.plots == "standard":
         main = e.runs["main"]
         for form, png, caption in figures.standard(logs["main"], title, _manifold(main)):
@@ -359,11 +361,12 @@ def _envelope(rep: Report, res: Results) -> None:
         return
     rep.heading("Bank overshoot and chattering, every law with every roll autopilot")
     rep.paragraph(
-        f"Bank: the loiter `{studies.ENVELOPE_LOITER}` flown by each pair, true bank against "
-        f"phi_max = {metrics.PHI_MAX_DEG:g} deg. Chattering: the straight 200 m case "
-        f"`{studies.ENVELOPE_STRAIGHT}` ({studies.STRAIGHT_S:g} s) flown by each pair, the "
-        "chattering index of the aileron command from 10 s after capture to the end (sensor "
-        "noise on, light turbulence)."
+        f"Bank: the loiter `{studies.ENVELOPE_LOITER}` and the sharp-turn mission "
+        f"`{studies.ENVELOPE_SHARP}` (133 and 137 deg turns, 6 m/s wind) flown by each pair, "
+        f"true bank against phi_max = {metrics.PHI_MAX_DEG:g} deg. Chattering: the straight "
+        f"200 m case `{studies.ENVELOPE_STRAIGHT}` ({studies.STRAIGHT_S:g} s) flown by each "
+        "pair, the chattering index of the aileron command from 10 s after capture to the end "
+        "(sensor noise on, light turbulence). Status: loiter / sharp turns / straight."
     )
     rows = []
     for f in res.envelope:
@@ -371,11 +374,11 @@ def _envelope(rep: Report, res: Results) -> None:
             [
                 f.law,
                 f.autopilot,
-                f.loiter_status,
-                f.max_phi_deg,
+                f.status,
+                f.max_phi_loiter_deg,
+                f.max_phi_sharp_deg,
                 f.overshoot_deg,
                 f.time_over_s,
-                f.straight_status,
                 f.chatter.tv_dps,
                 f.chatter.dominant_hz,
             ]
@@ -384,11 +387,11 @@ def _envelope(rep: Report, res: Results) -> None:
         [
             "law",
             "roll autopilot",
-            "loiter",
-            "max true |phi| deg",
+            "runs",
+            "max true |phi|, loiter, deg",
+            "max true |phi|, sharp turns, deg",
             "past 45 deg, deg",
             "time past 45 deg, s",
-            "straight",
             "delta_a TV deg/s",
             "dominant Hz",
         ],
@@ -400,7 +403,7 @@ def _envelope(rep: Report, res: Results) -> None:
 
 
 def _envelope_answer(env: list[studies.EnvelopeFigures]) -> str:
-    done = [f for f in env if math.isfinite(f.max_phi_deg)]
+    done = [f for f in env if math.isfinite(f.overshoot_deg)]
     over = [f for f in done if f.overshoot_deg > 0.0]
     worst = max(done, key=lambda f: f.overshoot_deg) if done else None
     by_ap: dict[str, list[float]] = {}
@@ -411,14 +414,15 @@ def _envelope_answer(env: list[studies.EnvelopeFigures]) -> str:
         f"The true bank passes phi_max = {metrics.PHI_MAX_DEG:g} deg in {len(over)} of "
         f"{len(done)} pairs"
         + (
-            f" (most: {worst.law} + {worst.autopilot}, {worst.max_phi_deg:.1f} deg)"
+            f" (most: {worst.law} + {worst.autopilot}, "
+            f"{worst.overshoot_deg + metrics.PHI_MAX_DEG:.1f} deg)"
             if worst is not None and over
             else ""
         )
         + ": the laws bound the commanded bank, not the flown one, which lags and overshoots "
         "the command in turn entries. The thesis claims phi <= 45 deg for PIGC (5.3.2) and the "
         "3-D manifold (6.4.3), and its flights' peaks are stated as 'less than 45 deg'; with "
-        "its figures' resolution a 1-2 deg excursion would not show."
+        "its figures' resolution a 1-2 deg excursion would not show"
     ]
     for ap, vals in sorted(by_ap.items()):
         parts.append(
@@ -429,7 +433,7 @@ def _envelope_answer(env: list[studies.EnvelopeFigures]) -> str:
         "The thesis's flights show the same kind of aileron activity with STA ('some chattering "
         "/ higher frequency fluctuations', 3.4.1.1, which it attributes to the super-twisting "
         "controller and the engine's vibration); its Appendix B simulation shows the first-order "
-        "SMC chattering and STA smooth, as ours does on the roll step."
+        "SMC chattering and STA smooth, as ours does on the roll step"
     )
     return ". ".join(parts) + "."
 
@@ -463,11 +467,14 @@ def _rerun(rep: Report, res: Results) -> None:
     )
 
 
-def build(res: Results) -> tuple[Report, Report]:
-    """(the full report, the figure-free copy for docs/validation.md)."""
+def build(res: Results, started: float | None = None) -> tuple[Report, Report]:
+    """(the full report, the figure-free copy for docs/validation.md).
+
+    ``started``: ``time.perf_counter()`` at the start of the reproduction, for the total wall
+    time the report states (default: the runs' wall time plus the report's own)."""
+    t0 = time.perf_counter()
     rep = Report(TITLE)
     rep.paragraph(headline(res))
-    rep.paragraph(_provenance(res))
     _bands(rep)
     _method(rep)
     _summary(rep, res)
@@ -478,6 +485,9 @@ def build(res: Results) -> tuple[Report, Report]:
     _envelope(rep, res)
     _pending(rep, pending)
     _rerun(rep, res)
+    now = time.perf_counter()
+    total = now - started if started is not None else res.wall_s + (now - t0)
+    rep.blocks.insert(1, ("paragraph", _provenance(res, total)))
     doc = Report(TITLE, [b for b in rep.blocks if b[0] != "figure"])
     doc.blocks.insert(
         2,

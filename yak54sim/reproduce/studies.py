@@ -200,15 +200,17 @@ def entry_state(df: pd.DataFrame) -> tuple[float, float, float]:
 # bank overshoot and chattering, every law x every roll autopilot
 
 ENVELOPE_LOITER = "ch3_sigma_p_loiter"
+ENVELOPE_SHARP = "ch5_pigc_mission1"
 ENVELOPE_STRAIGHT = "ch3_sigma_p_small"
 STRAIGHT_S = 90.0
 
 
-def envelope_specs(law: str, autopilot: str) -> tuple[RunSpec, RunSpec]:
-    """(loiter run for the bank overshoot, straight run for chattering after capture)."""
+def envelope_specs(law: str, autopilot: str) -> tuple[RunSpec, RunSpec, RunSpec]:
+    """(loiter and sharp-turn runs for the bank overshoot, straight run for chattering)."""
     swap = (("guidance.law", law), ("autopilot.roll.law", autopilot))
     return (
         RunSpec(ENVELOPE_LOITER, swap, label=f"{law} + {autopilot}, loiter"),
+        RunSpec(ENVELOPE_SHARP, swap, label=f"{law} + {autopilot}, sharp turns"),
         RunSpec(ENVELOPE_STRAIGHT, swap + (("duration_s", STRAIGHT_S),), label="straight"),
     )
 
@@ -217,41 +219,46 @@ def envelope_specs(law: str, autopilot: str) -> tuple[RunSpec, RunSpec]:
 class EnvelopeFigures:
     law: str
     autopilot: str
-    loiter_status: str
-    max_phi_deg: float
+    status: str
+    """Statuses of the three runs (loiter, sharp turns, straight), '/'-joined."""
+    max_phi_loiter_deg: float
+    max_phi_sharp_deg: float
     overshoot_deg: float
+    """max(0, the larger of the two peaks - phi_max)."""
     time_over_s: float
-    """Time the true |phi| spends above phi_max (s)."""
-    straight_status: str
+    """Time the true |phi| spends above phi_max in the two runs together (s)."""
     chatter: mt.Chattering
+
+
+def _bank(df: pd.DataFrame | None) -> tuple[float, float]:
+    """(max true |phi| deg, seconds above phi_max) of a run (NaN if no log)."""
+    if df is None or not len(df):
+        return math.nan, math.nan
+    phi = np.abs(df["true_phi_rad"].to_numpy())
+    dt = float(np.median(np.diff(df["t_s"].to_numpy())))
+    return float(phi.max()) * 180.0 / math.pi, float(
+        np.sum(phi > math.radians(mt.PHI_MAX_DEG))
+    ) * dt
 
 
 def envelope_figures(
     law: str,
     autopilot: str,
-    loiter: pd.DataFrame | None,
-    straight: pd.DataFrame | None,
-    loiter_status: str,
-    straight_status: str,
+    logs: tuple[pd.DataFrame | None, pd.DataFrame | None, pd.DataFrame | None],
+    statuses: tuple[str, str, str],
 ) -> EnvelopeFigures:
-    if loiter is not None and len(loiter):
-        phi = np.abs(loiter["true_phi_rad"].to_numpy())
-        dt = float(np.median(np.diff(loiter["t_s"].to_numpy())))
-        mx = float(phi.max()) * 180.0 / math.pi
-        over = float(np.sum(phi > math.radians(mt.PHI_MAX_DEG))) * dt
-        osh = mt.bank_overshoot_deg(loiter)
-    else:
-        mx = osh = over = math.nan
+    loiter, sharp, straight = logs
+    (m1, t1), (m2, t2) = _bank(loiter), _bank(sharp)
+    peak = np.nanmax([m1, m2]) if math.isfinite(m1) or math.isfinite(m2) else math.nan
+    over = max(0.0, peak - mt.PHI_MAX_DEG) if math.isfinite(peak) else math.nan
+    ch = mt.Chattering(math.nan, math.nan, 0.0)
     if straight is not None and len(straight):
         t_cap = mt.capture_time(straight)
-        ch = (
-            mt.chattering(straight, mt.Window(t_cap + mt.SETTLE_S))
-            if math.isfinite(t_cap)
-            else mt.Chattering(math.nan, math.nan, 0.0)
-        )
-    else:
-        ch = mt.Chattering(math.nan, math.nan, 0.0)
-    return EnvelopeFigures(law, autopilot, loiter_status, mx, osh, over, straight_status, ch)
+        if math.isfinite(t_cap):
+            ch = mt.chattering(straight, mt.Window(t_cap + mt.SETTLE_S))
+    return EnvelopeFigures(
+        law, autopilot, "/".join(statuses), m1, m2, over, float(np.nansum([t1, t2])), ch
+    )
 
 
 THESIS_QUOTES: tuple[tuple[str, str], ...] = (

@@ -1,0 +1,278 @@
+"""yak54sim reproduce: bands, metric definitions, the experiment table, the README table, and a
+reduced set (one experiment per chapter) flown end to end with the report opened in Chromium."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from html_check import open_report
+
+from analysis.report import Report
+from guidance.base import GuidanceInput
+from yak54sim.reproduce import bands, readme, studies
+from yak54sim.reproduce import metrics as mt
+from yak54sim.reproduce.bands import Claim, verdict
+from yak54sim.reproduce.experiments import EXPERIMENTS, SCENARIO_DIR
+from yak54sim.reproduce.rollstep import RollStepLaw, RollStepParams
+from yak54sim.reproduce.runner import scenario_of
+
+ROOT = Path(__file__).resolve().parents[1]
+REDUCED = "ch3_sigma_p_small,ch4_rta_large,ch5_pigc_circle,ch6_m3d_small,appb_roll_step"
+"""One experiment per chapter (and Appendix B) for the CI run."""
+
+
+# ---------------------------------------------------------------- bands
+
+
+def test_time_band_is_the_wider_of_30_percent_and_5_s():
+    c19 = Claim("time", "about", 19.0)  # band max(5.7, 5) = 5.7
+    assert verdict(c19, 24.69) == bands.INSIDE and verdict(c19, 24.71) == bands.OUTSIDE
+    assert verdict(c19, 13.31) == bands.INSIDE and verdict(c19, 13.29) == bands.OUTSIDE
+    c6 = Claim("time", "about", 6.0)  # band max(1.8, 5) = 5
+    assert verdict(c6, 10.99) == bands.INSIDE and verdict(c6, 11.01) == bands.OUTSIDE
+    c50 = Claim("time", "about", 50.0)  # band 15
+    assert verdict(c50, 64.9) == bands.INSIDE and verdict(c50, 65.1) == bands.OUTSIDE
+
+
+def test_time_constant_has_no_5_s_floor():
+    c = Claim("time_constant", "about", 0.3)
+    assert verdict(c, 0.389) == bands.INSIDE and verdict(c, 0.391) == bands.OUTSIDE
+    assert verdict(c, 0.211) == bands.INSIDE and verdict(c, 0.209) == bands.OUTSIDE
+
+
+def test_distance_bank_and_claim_kinds():
+    below8 = Claim("distance", "below", 8.0)
+    assert verdict(below8, 12.99) == bands.INSIDE and verdict(below8, 13.01) == bands.OUTSIDE
+    assert verdict(below8, 0.0) == bands.INSIDE
+    rng = Claim("distance", "range", 7.0, low=6.0)
+    assert verdict(rng, 1.01) == bands.INSIDE and verdict(rng, 0.99) == bands.OUTSIDE
+    assert verdict(rng, 11.99) == bands.INSIDE and verdict(rng, 12.01) == bands.OUTSIDE
+    bank = Claim("bank", "about", 40.0)
+    assert verdict(bank, 32.1) == bands.INSIDE and verdict(bank, 31.9) == bands.OUTSIDE
+    assert verdict(bank, math.nan) == bands.OUTSIDE  # the event never happened
+    assert verdict(bank, None) == bands.NOT_RUN
+    assert verdict(Claim("angle", "below", 1.0), 30.0) == bands.NO_BAND
+    assert verdict(Claim("aileron", "below", 5.0), 5.0) == bands.NO_BAND
+    order = Claim("time", "order", math.nan)
+    assert verdict(order, True) == bands.INSIDE and verdict(order, False) == bands.OUTSIDE
+    with pytest.raises(ValueError):
+        Claim("speed", "about", 1.0)
+    with pytest.raises(ValueError):
+        Claim("distance", "range", 1.0, low=2.0)
+
+
+# ---------------------------------------------------------------- metric definitions
+
+
+def _log(t: np.ndarray, **cols: np.ndarray) -> pd.DataFrame:
+    n = len(t)
+    base = {
+        "t_s": t,
+        "y_m": np.zeros(n),
+        "chi_e_rad": np.zeros(n),
+        "true_y_m": np.zeros(n),
+        "mission_index": np.zeros(n, dtype=int),
+        "leg_index": np.zeros(n, dtype=int),
+        "delta_a_cmd_rad": np.zeros(n),
+        "phi_ref_rad": np.zeros(n),
+        "true_phi_rad": np.zeros(n),
+        "sigma": np.zeros(n),
+    }
+    base.update(cols)
+    return pd.DataFrame(base)
+
+
+T = np.arange(0, 60.0, 0.02)
+
+
+def test_time_below_is_the_first_crossing():
+    df = _log(T, y_m=200.0 - 10.0 * T)
+    # 200 - 10 t < 6.1 from t > 19.39: the first 50 Hz sample is t = 19.40
+    assert mt.time_below(df, 6.1) == pytest.approx(19.40, abs=1e-9)
+    assert math.isnan(mt.time_below(df, -1000.0))
+    # from a mission change: measured from the phase's first row
+    y = np.where(T < 30.0, 0.0, 100.0 - 10.0 * (T - 30.0))
+    df = _log(T, y_m=y, mission_index=(T >= 30.0).astype(int))
+    w = mt.Window(mt.phase_start(df, 1), math.inf, 1)
+    assert mt.time_below(df, 4.1, w) == pytest.approx(9.60, abs=1e-9)  # 100 - 10 dt < 4.1
+
+
+def test_steady_error_is_the_95th_percentile_after_capture():
+    # 100 m until 5 s (not captured), then 8 m; a short 30 m spike at 2 % of the window
+    y = np.where(T < 5.0, 100.0, 8.0)
+    y[(T > 30.0) & (T < 30.9)] = 30.0
+    df = _log(T, y_m=y)
+    assert mt.capture_time(df) == pytest.approx(5.0)
+    p95, med = mt.steady_error(df)
+    assert p95 == pytest.approx(8.0) and med == pytest.approx(8.0)
+    assert math.isnan(mt.steady_error(_log(T, y_m=np.full(T.size, 50.0)))[0])
+
+
+def test_chattering_index_of_a_known_sine():
+    t = np.arange(0.0, 10.0, 0.02)
+    da = np.radians(1.0) * np.sin(2 * math.pi * 3.0 * t) + np.radians(0.5) * t / 10.0
+    c = mt.chattering(_log(t, delta_a_cmd_rad=da), mt.Window(0.0))
+    # total variation of A sin(2 pi f t) is 4 A f per second: 12 deg/s (+ the 0.05 deg/s ramp)
+    assert c.tv_dps == pytest.approx(12.0, rel=0.03)
+    assert c.dominant_hz == pytest.approx(3.0, abs=0.1)
+
+
+def test_roll_time_constant_recovers_a_first_order_step():
+    t = np.arange(0.0, 8.0, 0.02)
+    ref = np.where(t >= 3.0, math.radians(10.0), 0.0)
+    phi = np.where(t >= 3.0, math.radians(10.0) * (1 - np.exp(-(t - 3.0) / 0.25)), 0.0)
+    df = _log(t, phi_ref_rad=ref, true_phi_rad=phi)
+    assert mt.roll_time_constant(df, 3.0) == pytest.approx(0.25, rel=0.01)
+
+
+def test_overshoot_reaching_capture_and_bank_overshoot():
+    y = np.where(T < 20.0, 100.0 - 5.5 * T, -10.0)
+    df = _log(T, y_m=y, true_y_m=y, sigma=np.exp(-T / 2.0), true_phi_rad=np.radians(47.0) * (T > 1))
+    assert mt.overshoot_m(df) == pytest.approx(10.0)
+    assert mt.reaching_time(df, 0.15) == pytest.approx(2 * math.log(1 / 0.15), abs=0.02)
+    ok, t_cap = mt.captures(df)
+    assert not ok and math.isnan(t_cap)  # |y| = 10 m is not below 10 m
+    assert mt.bank_overshoot_deg(df) == pytest.approx(2.0)
+    ok, t_cap = mt.captures(_log(T, true_y_m=np.where(T < 12.0, 50.0, 2.0)))
+    assert ok and t_cap == pytest.approx(12.0)
+
+
+# ---------------------------------------------------------------- orbit-entry condition
+
+
+def test_entry_reachability_hand_worked_sigma_p():
+    # 300 m outside a cw 300 m orbit, chi_E = 170 deg, V = 33 m/s (section 3.4's gains):
+    # sigma = 170 deg + 1.49226 erf(-1.5) = 2.96706 - 1.44168 = 1.52538 rad,
+    # k_p sigma/(sigma + 0.3) = 0.42 x 1.52538/1.82538 = 0.35098;
+    # feed-forward error (V/g)|V/R - V cos(170 deg)/(2R)| = 3.36391 x |0.11 + 0.05416| = 0.55224
+    c = studies.entry_reachability("sigma_p", "thesis", -300.0, math.radians(170), 33.0, 300.0)
+    assert c.lhs == pytest.approx(0.35098, abs=2e-5)
+    assert c.ff_error == pytest.approx(0.55224, abs=2e-5)
+    assert c.rhs > c.ff_error and c.rhs - c.ff_error < 0.01  # + the (3.17) velocity term
+    assert not c.holds
+    p = studies.entry_reachability("sigma_p", "projection", -300.0, math.radians(170), 33.0, 300.0)
+    assert p.ff_error == pytest.approx(0.0, abs=1e-15) and p.holds
+    assert studies.entry_reachability("pigc", "thesis", -300.0, 3.0, 33.0, 300.0) is None
+
+
+# ---------------------------------------------------------------- roll-step stand-in law
+
+
+def test_roll_step_law():
+    law = RollStepLaw(RollStepParams(step_rad=math.radians(10.0), t_step_s=0.1))
+    inp = GuidanceInput(0.0, 0.0, 0.0, 33.0, dt_s=0.02)
+    out = [law.command(inp).phi_ref_rad for _ in range(8)]
+    assert out[:5] == [0.0] * 5 and out[5:] == [math.radians(10.0)] * 3  # t = 0.10 s on
+    law.reset()
+    assert law.command(inp).phi_ref_rad == 0.0
+    with pytest.raises(ValueError):
+        RollStepParams(step_rad=2.0)
+
+
+# ---------------------------------------------------------------- the experiment table
+
+
+def test_every_experiment_loads_and_every_thesis_scenario_is_used():
+    keys = [e.key for e in EXPERIMENTS]
+    assert len(keys) == len(set(keys))
+    used = {studies.ORBIT_SCENARIO}
+    for e in EXPERIMENTS:
+        assert e.rows and "main" in e.runs or e.plots != "standard"
+        for spec in e.runs.values():
+            scenario_of(spec)  # validates (changed keys included)
+            used.add(spec.scenario)
+        for v in e.variants:
+            for spec in e.runs.values():
+                if not any(k.startswith("plant.") for k, _ in v.changes):
+                    scenario_of(spec.with_changes(v.changes))
+    files = {p.stem for p in SCENARIO_DIR.glob("*.yaml")}
+    assert files == used
+
+
+# ---------------------------------------------------------------- README table
+
+
+def _validation_md() -> str:
+    rep = Report("r")
+    rep.paragraph(f"{readme.COUNT_PREFIX} 1 of 2 experiments, 2 of 3 banded figures.")
+    rep.paragraph("Generated 2026-01-01 00:00 UTC from commit `abc123` by `yak54sim reproduce`.")
+    rep.table(
+        list(readme.ROW_HEADER),
+        [
+            ["e1", "3.4.1.1", "3.6", "time", "~19 s", "19.5 s", "+-5 s", "inside"],
+            ["e1", "3.4.1.1", "3.6", "|phi - phi_ref|", "< 1 deg", "0.8 deg", "none", "no band"],
+        ],
+    )
+    rep.table(["other", "table"], [["x", "y"]])
+    return rep.markdown()
+
+
+def test_readme_table_from_a_validation_report():
+    md = _validation_md()
+    rows = readme.parse_rows(md)
+    assert [r["verdict"] for r in rows] == ["inside", "no band"]
+    assert rows[1]["quantity"] == "|phi - phi_ref|"  # escaped pipes survive
+    table = readme.readme_table(md)
+    assert table.startswith(f"{readme.COUNT_PREFIX} 1 of 2 experiments")
+    assert "(run of 2026-01-01 00:00 UTC, commit `abc123`)" in table
+    assert "| e1 | 3.4.1.1 | time | ~19 s | 19.5 s | inside |" in table
+    text = f"top\n{readme.BEGIN}\nold\n{readme.END}\nbottom\n"
+    new = readme.replace_section(text, table)
+    assert new.startswith("top\n") and new.endswith(f"{readme.END}\nbottom\n") and "old" not in new
+    assert readme.replace_section(new, table) == new
+    with pytest.raises(ValueError):
+        readme.replace_section("no markers", table)
+
+
+def test_readme_table_is_generated_from_the_committed_validation_report():
+    """The README's comparison table is docs/validation.md's rows (regenerate: yak54sim docs)."""
+    assert (ROOT / readme.VALIDATION).is_file()
+    assert (ROOT / "README.md").read_text(encoding="utf-8") == readme.readme_text(ROOT)
+
+
+# ---------------------------------------------------------------- the command
+
+
+def test_bad_input_exits_2(capsys):
+    from yak54sim.reproduce.cli import main
+
+    for argv, text in (
+        (["--only", "no_such_experiment"], "matches no experiment"),
+        (["--only", "ch3_*", "--docs"], "no --only"),
+        (["--jobs", "0"], "must be >= 1"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv + ["--quiet"])
+        assert exc.value.code == 2
+        assert text in capsys.readouterr().err
+
+
+@pytest.mark.slow  # about 20 s of closed-loop JSBSim runs on two workers (CI runs it)
+def test_reduced_set_end_to_end(tmp_path):
+    """One experiment per chapter: the report is written, every row has a verdict, and the HTML
+    opens in headless Chromium with every figure loaded."""
+    from yak54sim.reproduce.cli import main
+
+    out = tmp_path / "rep"
+    assert main(["--only", REDUCED, "--out", str(out), "--jobs", "2", "--quiet"]) == 0
+    md = (out / "report.md").read_text(encoding="utf-8")
+    rows = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    assert {r["experiment"] for r in rows} == set(REDUCED.split(","))
+    allowed = {bands.INSIDE, bands.OUTSIDE, bands.NO_BAND}
+    assert rows and all(r["verdict"] in allowed for r in rows)
+    assert all(r["cause"] for r in rows if r["verdict"] == bands.OUTSIDE)
+    assert [r for r in readme.parse_rows(md)] and all(
+        r["verdict"] in allowed for r in readme.parse_rows(md)
+    )
+    assert len(readme.parse_rows(md)) == len(rows)
+    assert "## Agreement bands (declared before the results)" in md
+    figs = list((out / "figures").glob("*.png"))
+    assert len(figs) >= 5
+    seen = open_report(out / "report.html")
+    assert seen.images == len(figs) and seen.images_loaded == seen.images
+    assert seen.console_errors == []
