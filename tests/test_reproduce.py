@@ -219,8 +219,10 @@ def test_readme_table_from_a_validation_report():
     assert rows[1]["quantity"] == "|phi - phi_ref|"  # escaped pipes survive
     table = readme.readme_table(md)
     assert table.startswith(f"{readme.COUNT_PREFIX} 1 of 2 experiments")
-    assert "(run of 2026-01-01 00:00 UTC, commit `abc123`)" in table
-    assert "| e1 | 3.4.1.1 | time | ~19 s | 19.5 s | inside |" in table
+    assert "From the run of 2026-01-01 00:00 UTC, commit `abc123`." in table
+    # one line per experiment: its first banded figure, and the banded figures inside
+    assert "| e1 | 3.4.1.1 | time | ~19 s | 19.5 s (inside) | 1 of 1 |" in table
+    assert table.count("| e1 |") == 1
     text = f"top\n{readme.BEGIN}\nold\n{readme.END}\nbottom\n"
     new = readme.replace_section(text, table)
     assert new.startswith("top\n") and new.endswith(f"{readme.END}\nbottom\n") and "old" not in new

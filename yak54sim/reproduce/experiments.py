@@ -65,6 +65,8 @@ class Row:
     detail: Callable[[Logs], str] | None = None
     derivation: Callable[[], list[str]] | None = None
     """Arithmetic from the thesis's own equations that bears on this figure (report lines)."""
+    derivation_cause: str = "thesis inconsistency"
+    """What the arithmetic shows, for the likely-cause line."""
 
 
 @dataclass(frozen=True)
@@ -337,6 +339,29 @@ def _sigma_c_parallel_bound() -> list[str]:
     ]
 
 
+def _rta_turn_entry_bound() -> list[str]:
+    """(4.19)'s command at a fillet entry: feed-forward plus the r2 term of the s_dot step."""
+    from guidance.rta import RTALaw
+
+    p = RTALaw.Params()
+    g = 9.81
+    out = []
+    for v, r in ((37.0, 200.0), (37.0, 300.0), (33.0, 300.0)):
+        rate = v / r
+        ff = math.degrees(math.atan(v * rate / g))
+        twist = math.degrees(p.r2_rad) * rate / (rate + p.eps2)
+        out.append(f"V = {v:g} m/s, R = {r:g} m: {ff:.1f} + {twist:.1f} = {ff + twist:.1f} deg")
+    return [
+        "(4.19) at a fillet entry, on the path (s = 0): the feed-forward atan(V chi_R_dot/g) "
+        "plus the twisting term of the step of s_dot by -chi_R_dot = -V/R, "
+        "r2 (V/R)/(V/R + eps2) (r2 = 10 deg, eps2 = 0.25 rad/s): "
+        + "; ".join(out)
+        + ". Below 30 deg therefore needs corners of about 300 m or more at the loiter's highest "
+        "ground speed (33 m/s airspeed + 4 m/s wind); the thesis gives no loiter geometry, and "
+        "the y and chi_E transients of a real entry add to this floor."
+    ]
+
+
 def _lead_lag_model_tau() -> list[str]:
     """The Appendix B model (Table B.1, servo (A.1)) with the lead-lag, ideal sensors."""
     from autopilot.registry import make_roll_autopilot
@@ -598,7 +623,16 @@ EXPERIMENTS: tuple[Experiment, ...] = (
         "4.3.3",
         "4.14-4.15",
         _one("ch4_rta_loiter"),
-        (Row("peak commanded bank", below("bank", 30.0, "< 30 deg"), "deg", peak(PHI_REF)),),
+        (
+            Row(
+                "peak commanded bank",
+                below("bank", 30.0, "< 30 deg"),
+                "deg",
+                peak(PHI_REF),
+                derivation=_rta_turn_entry_bound,
+                derivation_cause="loiter geometry not given (corners under ~300 m)",
+            ),
+        ),
         variants=LOITER_VARIANTS,
     ),
     Experiment(
@@ -984,6 +1018,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                 "s",
                 tau(),
                 derivation=_lead_lag_model_tau,
+                derivation_cause="step size not given; the airframe's own roll data",
             ),
         ),
         plots="roll_step",

@@ -49,31 +49,47 @@ def parse_rows(markdown: str) -> list[dict[str, str]]:
 
 
 def readme_table(markdown: str) -> str:
-    """The README section (between the markers, exclusive) for a validation report's text."""
+    """The README section (between the markers, exclusive) for a validation report's text:
+    the headline count, where it comes from, and one line per experiment (its first banded
+    figure and how many of its banded figures are inside)."""
     rows = parse_rows(markdown)
     if not rows:
         return "No validation report is committed yet (`yak54sim reproduce --docs` writes one).\n"
-    head = next((ln for ln in markdown.splitlines() if ln.startswith(COUNT_PREFIX)), "")
-    prov = next((ln for ln in markdown.splitlines() if ln.startswith("Generated ")), "")
+    lines = markdown.splitlines()
+    head = next((ln for ln in lines if ln.startswith(COUNT_PREFIX)), "")
+    prov = next((ln for ln in lines if ln.startswith("Generated ")), "")
     m = re.search(r"Generated (.+?) from commit `([^`]+)`", prov)
     took = re.search(r"(\d+) runs, .*?(\d+) s of wall time in all", prov)
-    when = f" (run of {m.group(1)}, commit `{m.group(2)}`" if m else ""
-    if m and took:
-        when += f"; {took.group(1)} runs in {took.group(2)} s of wall time"
-    when += ")" if m else ""
-    out = [
-        f"{head}{when}",
-        "",
-        "| experiment | section | quantity | thesis | yak54sim | verdict |",
+    out = [head, ""]
+    if m:
+        when = f"From the run of {m.group(1)}, commit `{m.group(2)}`"
+        if took:
+            when += f": {took.group(1)} runs in {took.group(2)} s of wall time"
+        out += [when + ".", ""]
+    out += [
+        "| experiment | section | figure | thesis | yak54sim | banded figures inside |",
         "|---|---|---|---|---|---|",
     ]
+    by_exp: dict[str, list[dict[str, str]]] = {}
     for r in rows:
-        cells = [r["experiment"], r["section"], r["quantity"], r["thesis"], r["ours"], r["verdict"]]
+        by_exp.setdefault(r["experiment"], []).append(r)
+    for exp, rs in by_exp.items():
+        banded = [r for r in rs if r["verdict"] != "no band"]
+        first = banded[0] if banded else rs[0]
+        inside = sum(r["verdict"] == "inside" for r in banded)
+        cells = [
+            exp,
+            first["section"],
+            first["quantity"],
+            first["thesis"],
+            f"{first['ours']} ({first['verdict']})",
+            f"{inside} of {len(banded)}",
+        ]
         out.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     out += [
         "",
-        "Every figure, the definitions, the bands and the causes of the disagreements: "
-        "[docs/validation.md](docs/validation.md).",
+        "Every figure, the definitions, the bands and the likely cause of each disagreement "
+        "with the run that backs it: [docs/validation.md](docs/validation.md).",
     ]
     return "\n".join(out) + "\n"
 

@@ -388,8 +388,8 @@ def _envelope(rep: Report, res: Results) -> None:
             "law",
             "roll autopilot",
             "runs",
-            "max true |phi|, loiter, deg",
-            "max true |phi|, sharp turns, deg",
+            "max true phi, loiter, deg",
+            "max true phi, sharp turns, deg",
             "past 45 deg, deg",
             "time past 45 deg, s",
             "delta_a TV deg/s",
@@ -402,38 +402,59 @@ def _envelope(rep: Report, res: Results) -> None:
     rep.paragraph(_envelope_answer(res.envelope))
 
 
+THESIS_PAIRS = {
+    "sigma_z": "sta",
+    "sigma_p": "sta",
+    "sigma_c": "sta",
+    "rta": "lead_lag",
+    "pigc": "sta",
+    "manifold3d": "sta",
+}
+"""The law/autopilot pairings the thesis flew."""
+
+
 def _envelope_answer(env: list[studies.EnvelopeFigures]) -> str:
     done = [f for f in env if math.isfinite(f.overshoot_deg)]
     over = [f for f in done if f.overshoot_deg > 0.0]
-    worst = max(done, key=lambda f: f.overshoot_deg) if done else None
-    by_ap: dict[str, list[float]] = {}
+    thesis = [f for f in done if THESIS_PAIRS.get(f.law) == f.autopilot]
+    parts = []
+    if done:
+        worst = max(done, key=lambda f: f.overshoot_deg)
+        parts.append(
+            f"Bank: the true bank passes phi_max = {metrics.PHI_MAX_DEG:g} deg in {len(over)} of "
+            f"{len(done)} pairs, by up to {worst.overshoot_deg:.1f} deg ({worst.law} + "
+            f"{worst.autopilot}); in the thesis's own pairings the peaks are "
+            + ", ".join(
+                f"{f.law} + {f.autopilot} {max(f.max_phi_loiter_deg, f.max_phi_sharp_deg):.1f} deg"
+                for f in thesis
+            )
+            + ". Every law bounds its command to phi_max (phi_ref, or phi + phi_E with the "
+            "section 5.2.1.1 / 6.3.3 logic), so the excess is the roll loop overshooting a "
+            "saturated command in turn entries. The thesis states phi <= 45 deg for PIGC "
+            "(5.3.2) and the 3-D manifold (6.4.3) and gives its flights' peaks as below 45 deg; "
+            "its text does not show the flown bank passing the bound"
+        )
+    by_ap: dict[str, list[studies.EnvelopeFigures]] = {}
     for f in env:
         if math.isfinite(f.chatter.tv_dps):
-            by_ap.setdefault(f.autopilot, []).append(f.chatter.tv_dps)
-    parts = [
-        f"The true bank passes phi_max = {metrics.PHI_MAX_DEG:g} deg in {len(over)} of "
-        f"{len(done)} pairs"
-        + (
-            f" (most: {worst.law} + {worst.autopilot}, "
-            f"{worst.overshoot_deg + metrics.PHI_MAX_DEG:.1f} deg)"
-            if worst is not None and over
-            else ""
-        )
-        + ": the laws bound the commanded bank, not the flown one, which lags and overshoots "
-        "the command in turn entries. The thesis claims phi <= 45 deg for PIGC (5.3.2) and the "
-        "3-D manifold (6.4.3), and its flights' peaks are stated as 'less than 45 deg'; with "
-        "its figures' resolution a 1-2 deg excursion would not show"
-    ]
-    for ap, vals in sorted(by_ap.items()):
+            by_ap.setdefault(f.autopilot, []).append(f)
+    for ap, fs in sorted(by_ap.items()):
+        tv = [f.chatter.tv_dps for f in fs]
+        hz = [f.chatter.dominant_hz for f in fs if math.isfinite(f.chatter.dominant_hz)]
         parts.append(
-            f"{ap}: aileron total variation {np.median(vals):.1f} deg/s (median over the laws; "
-            f"{min(vals):.1f} to {max(vals):.1f})"
+            f"Chattering, {ap}: aileron total variation {np.median(tv):.1f} deg/s (median over "
+            f"the laws, {min(tv):.1f} to {max(tv):.1f}), dominant frequency "
+            f"{np.median(hz):.1f} Hz (median)"
         )
     parts.append(
-        "The thesis's flights show the same kind of aileron activity with STA ('some chattering "
-        "/ higher frequency fluctuations', 3.4.1.1, which it attributes to the super-twisting "
-        "controller and the engine's vibration); its Appendix B simulation shows the first-order "
-        "SMC chattering and STA smooth, as ours does on the roll step"
+        "Against the thesis: its STA flights show 'some chattering / higher frequency "
+        "fluctuations' in the aileron (3.4.1.1, put down to the super-twisting law and the "
+        "engine's vibration) and its Appendix B simulation shows the first-order SMC chattering "
+        "and STA smooth, as ours does; but it calls the lead-lag flights' aileron 'well behaved "
+        "and usually less than 3 deg' (4.3.1.2), where ours oscillates at the frequency above: "
+        "the thesis's flights do not show it. Our lead-lag loop is also faster than Figure 4.2's "
+        "(the fitted tau of fig42_lead_lag_tau), which points at the loop gain of (4.4) on our "
+        "roll dynamics (its units are not given; docs/equations.md section 9)"
     )
     return ". ".join(parts) + "."
 

@@ -153,7 +153,7 @@ def conclusion(exp: Experiment, row: Row, backing: list[Backing]) -> str:
     if plant and plant[0].verdict == bands.INSIDE:
         parts.append(f"plant uncertainty: inside with Cy0 = 0 ({fmt(plant[0].ours)})")
     if row.derivation is not None and not own:
-        parts.append("thesis inconsistency: see the arithmetic")
+        parts.append(f"{row.derivation_cause}: see the arithmetic below")
     if not parts:
         tested = sorted({b.variant.cause for b in backing if b.pending is None})
         text = "not explained by " + (", ".join(tested) if tested else "any backing run")
