@@ -278,3 +278,60 @@ def test_reduced_set_end_to_end(tmp_path):
     seen = open_report(out / "report.html")
     assert seen.images == len(figs) and seen.images_loaded == seen.images
     assert seen.console_errors == []
+
+
+def test_report_sections_of_the_studies_without_runs(tmp_path):
+    """The orbit-entry and bank/chattering sections from figures given by hand (no runs)."""
+    from yak54sim.reproduce import job, report
+
+    entry_fail = studies.EntryCondition(0.351, 0.556, 0.552, False)
+    entry_ok = studies.EntryCondition(0.351, 0.004, 0.0, True)
+    orbit = [
+        job.OrbitRow(
+            "sigma_p",
+            "sta",
+            studies.DesignVerdict("sigma_p", False, ("(3.18)",)),
+            {"thesis": entry_fail, "projection": entry_ok},
+            {"thesis": (False, math.nan), "projection": (True, 117.0)},
+            {"thesis": "completed", "projection": "completed"},
+        ),
+        job.OrbitRow(
+            "rta",
+            "lead_lag",
+            studies.DesignVerdict("rta", False, ("(2.31)",)),
+            {"thesis": None, "projection": None},
+            {"thesis": (True, 73.0), "projection": (True, 23.0)},
+            {"thesis": "completed", "projection": "completed"},
+        ),
+    ]
+    env = [
+        studies.EnvelopeFigures(
+            "pigc",
+            "sta",
+            "completed/completed/completed",
+            44.5,
+            47.0,
+            2.0,
+            2.1,
+            mt.Chattering(3.7, 0.5, 70.0),
+        ),
+        studies.EnvelopeFigures(
+            "sigma_p",
+            "lead_lag",
+            "completed/completed/completed",
+            45.3,
+            45.9,
+            0.9,
+            1.0,
+            mt.Chattering(46.3, 2.6, 70.0),
+        ),
+    ]
+    res = job.Results([], {}, orbit, env, "2026-01-01 00:00 UTC", "abc", 2, cores=2)
+    full, doc = report.build(res)
+    md = full.markdown()
+    assert "sigma_p never capture the orbit" in md
+    assert "rta (73 s against 23 s) capture more than twice as late" in md
+    assert "The entry condition fails for sigma_p" in md
+    assert "passes phi_max = 45 deg in 2 of 2 pairs, by up to 2.0 deg (pigc + sta)" in md
+    assert "| pigc | sta | completed/completed/completed | 44.5 | 47 | 2 | 2.1 | 3.7 | 0.5 |" in md
+    assert not any(kind == "figure" for kind, _ in doc.blocks)

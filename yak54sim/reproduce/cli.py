@@ -59,13 +59,14 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim reproduce") ->
 
     started = time.perf_counter()
     res = job.reproduce(args.only, jobs, progress)
-    full, doc = report.build(res, started)
     try:
+        # the rows first: they survive a failure while the figures are drawn
         args.out.mkdir(parents=True, exist_ok=True)
-        md, page = full.write(args.out)
         tmp = args.out / "results.json.part"
         tmp.write_text(json.dumps(report.experiment_rows(res), indent=1) + "\n", encoding="utf-8")
         tmp.replace(args.out / "results.json")
+        full, doc = report.build(res, started)
+        md, page = full.write(args.out)
         if args.docs:
             root = readme.ROOT
             val = root / readme.VALIDATION

@@ -339,6 +339,7 @@ def _orbit(rep: Report, res: Results) -> None:
         ],
         rows,
     )
+    rep.paragraph(_orbit_answer(res.orbit))
     logs = {}
     labels = {}
     for mode in studies.MODES:
@@ -354,6 +355,62 @@ def _orbit(rep: Report, res: Results) -> None:
             "sigma_p entering the orbit against its direction: chi_R_dot = V/R (left) and the "
             "projection point's rate (right)",
         )
+
+
+def _orbit_answer(orbit: list) -> str:
+    def t(o, mode: str) -> float:
+        ok, tc = o.captured[mode]
+        return tc if ok else math.inf
+
+    never_rows = [o for o in orbit if math.isinf(t(o, "thesis"))]
+    never = [o.law for o in never_rows]
+    fixed = [o.law for o in never_rows if math.isfinite(t(o, "projection"))]
+    slower = [
+        f"{o.law} ({t(o, 'thesis'):.0f} s against {t(o, 'projection'):.0f} s)"
+        for o in orbit
+        if math.isfinite(t(o, "thesis")) and t(o, "thesis") > 2.0 * t(o, "projection")
+    ]
+    pred = [
+        o.law for o in orbit if o.entry.get("thesis") is not None and not o.entry["thesis"].holds
+    ]
+    parts = [
+        "With chi_R_dot = V/R, "
+        + (f"{', '.join(never)} never capture the orbit" if never else "every law captures")
+        + (
+            f"; {', '.join(slower)} capture more than twice as late as with projection"
+            if slower
+            else ""
+        )
+    ]
+    if pred:
+        parts.append(
+            f"The entry condition fails for {', '.join(pred)} with V/R and holds for all of them "
+            "with the projection point's rate"
+        )
+    late = [
+        f"{o.law} ({t(o, 'thesis'):.0f} s)"
+        for o in orbit
+        if o.law in pred and math.isfinite(t(o, "thesis"))
+    ]
+    if late:
+        parts.append(
+            "The condition holds at the entry state only (sufficient, not necessary): "
+            f"{', '.join(late)} capture(s) anyway as the state moves on"
+        )
+    if fixed:
+        parts.append(f"With mission.chi_r_dot: projection {', '.join(fixed)} capture")
+    fail_cap = [o.law for o in orbit if o.checker.passed is False and math.isfinite(t(o, "thesis"))]
+    if fail_cap:
+        parts.append(
+            "The checker's straight-leg verdicts do not separate the cases: "
+            f"{', '.join(fail_cap)} fail them and capture (the thesis's conditions have no "
+            "chi_R_dot error term)"
+        )
+    parts.append(
+        "The remedy is an option (mission.chi_r_dot: projection); the thesis's V/R stays the "
+        "default"
+    )
+    return ". ".join(parts) + "."
 
 
 def _envelope(rep: Report, res: Results) -> None:
