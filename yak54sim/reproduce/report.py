@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from analysis.report import Report
-from yak54sim.reproduce import bands, figures, metrics, studies
+from yak54sim.reproduce import bands, figures, metrics, rollstep, studies
 from yak54sim.reproduce.experiments import CHAPTERS, RunSpec
 from yak54sim.reproduce.job import ExperimentResult, Results
 from yak54sim.reproduce.readme import COUNT_PREFIX, ROW_HEADER
@@ -38,7 +38,15 @@ def _ours(value: float | bool | None, unit: str) -> str:
     return f"{value:.1f} {unit}".replace(" -", "").strip()
 
 
-def _command(spec: RunSpec) -> str:
+def _command(spec: RunSpec, experiment: str = "") -> str:
+    """The command that flies one run. The roll-step scenarios name the stand-in law
+    ``roll_step``, which only the reproduction registers, so they are rerun through it."""
+    try:
+        roll_step = scenario_of(spec).guidance.law == rollstep.NAME
+    except Exception:  # a pending (plant:) key: the plain command is the one to give
+        roll_step = False
+    if roll_step and experiment:
+        return f"yak54sim reproduce --only {experiment}"
     sets = " ".join(f"--set {k}={v}" for k, v in spec.changes)
     return f"yak54sim run scenarios/thesis/{spec.scenario}.yaml {sets}".strip()
 
@@ -187,7 +195,7 @@ def _chapters(rep: Report, res: Results) -> None:
             rep.paragraph(
                 "Scenario(s): "
                 + ", ".join(
-                    f"`{_command(s)}`" + (f" ({role})" if role != "main" else "")
+                    f"`{_command(s, er.exp.key)}`" + (f" ({role})" if role != "main" else "")
                     for role, s in er.exp.runs.items()
                 )
                 + f". Verdict: {er.verdict}."
@@ -238,14 +246,14 @@ def _outside(rep: Report, res: Results) -> list[str]:
             for b in er.backing.get(i, []):
                 spec = next(iter(e.runs.values())).with_changes(b.variant.changes)
                 if b.pending:
-                    pending.append(f"`{_command(spec)}` ({e.key}, {r.row.what})")
+                    pending.append(f"`{_command(spec, e.key)}` ({e.key}, {r.row.what})")
                 rows.append(
                     [
                         b.variant.cause,
                         ", ".join(f"{k} = {v}" for k, v in b.variant.changes),
                         "pending: " + b.pending if b.pending else _ours(b.ours, r.row.unit),
                         b.verdict,
-                        f"`{_command(spec)}`",
+                        f"`{_command(spec, e.key)}`",
                     ]
                 )
             if rows:
@@ -540,7 +548,10 @@ def _rerun(rep: Report, res: Results) -> None:
             "`yak54sim reproduce --docs` also writes `docs/validation.md` (this report without "
             "its figures) and regenerates the README's comparison table from it.",
             "One experiment's run: the `yak54sim run` command shown under it (same log, byte "
-            "for byte, for the same scenario and seed).",
+            "for byte, for the same scenario and seed). The roll steps name the stand-in law "
+            "`roll_step`, which the reproduction registers (guidance.registry.register, "
+            "preloaded into the pool's workers); `yak54sim run` does not know it, so they are "
+            "rerun with `yak54sim reproduce --only KEY`.",
         ]
     )
 
