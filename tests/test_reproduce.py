@@ -22,6 +22,20 @@ from yak54sim.reproduce.rollstep import RollStepLaw, RollStepParams
 from yak54sim.reproduce.runner import scenario_of
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(autouse=True)
+def _guidance_registry_restored():
+    """The reproduction registers its roll-step stand-in law in this process; leave the
+    registry as it was for the other tests (the docs generator lists every registered law)."""
+    from guidance import registry
+
+    before = dict(registry._USER)
+    yield
+    registry._USER.clear()
+    registry._USER.update(before)
+
+
 REDUCED = "ch3_sigma_p_small,ch4_rta_large,ch5_pigc_circle,ch6_m3d_small,appb_roll_step"
 """One experiment per chapter (and Appendix B) for the CI run."""
 

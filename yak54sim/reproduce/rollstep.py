@@ -8,7 +8,8 @@ module registers a user guidance law ``roll_step`` through the project's extensi
 
     phi_ref = 0 for t < t_step_s,   phi_ref = step_rad from t_step_s on,
 
-so the chain, the loop and the log are the ordinary ones. Time is the law's own call count
+so the chain, the loop and the log are the ordinary ones. Registration is explicit
+(:func:`ensure_registered`). Time is the law's own call count
 times ``dt_s`` (integer steps, no clock). Scenario parameters (``guidance.params``):
 ``step_deg`` (default 10, Appendix B) and ``t_step_s`` (default 3 s).
 """
@@ -72,9 +73,9 @@ def _factory(overrides: Mapping[str, Any] | None = None) -> RollStepLaw:
 
 
 def ensure_registered() -> None:
-    """Register ``roll_step`` with the guidance registry once per process."""
+    """Register ``roll_step`` with the guidance registry once per process (the reproduction
+    calls it before it loads a scenario; its pool workers import
+    :mod:`yak54sim.reproduce.plugins`, which calls it). Importing this module registers
+    nothing, so other code in the process sees only the laws it registered itself."""
     if NAME not in registry.names():
         registry.register(NAME, _factory)
-
-
-ensure_registered()

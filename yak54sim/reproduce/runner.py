@@ -15,11 +15,11 @@ from dataclasses import dataclass
 import pandas as pd
 
 from sim.scenario import Scenario, ScenarioError, load_scenario, perturb
-from yak54sim.reproduce import rollstep  # noqa: F401  (registers the roll_step law here too)
+from yak54sim.reproduce import rollstep
 from yak54sim.reproduce.experiments import RunSpec
 
-PRELOAD = ("yak54sim.reproduce.rollstep",)
-"""Modules every worker imports first (the roll-step stand-in law registers itself)."""
+PRELOAD = ("yak54sim.reproduce.plugins",)
+"""Modules every worker imports first (it registers the roll-step stand-in law)."""
 
 COLUMNS = (
     "step t_s true_north_m true_east_m true_ground_speed_mps true_phi_rad true_p_radps "
@@ -51,6 +51,7 @@ class PendingKey(Exception):
 
 def scenario_of(spec: RunSpec) -> Scenario:
     """The validated scenario of a run spec; :class:`PendingKey` for an unknown key."""
+    rollstep.ensure_registered()
     base = load_scenario(spec.path)
     if not spec.changes:
         return base
