@@ -12,7 +12,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import FAILED, OK, OUTPUT_ERROR
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -22,6 +22,7 @@ PAGES: dict[str, str] = {
     "docs/scenarios.md": "sim.scenario:schema_markdown",
     "docs/log-format.md": "sim.log:markdown_doc",
     "docs/sweeps.md": "yak54sim.sweep.doc:markdown",
+    "docs/summary-format.md": "yak54sim.run:summary_markdown",
     # the comparison table only (between its markers), from the committed docs/validation.md
     "README.md": "yak54sim.reproduce.readme:readme_text",
 }

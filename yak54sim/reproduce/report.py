@@ -530,10 +530,11 @@ def _pending(rep: Report, pending: list[str]) -> None:
         rep.paragraph("None: every backing run was flown.")
         return
     rep.paragraph(
-        "These backing runs need the `plant:` scenario section (`plant.cy0`, "
-        "sim/plant_params.py), which this build's scenario schema does not have yet; once it "
-        "does, `yak54sim reproduce` flies them and reports their figures in the tables above. "
-        "The runs:"
+        "These backing runs change the plant (`plant.cy0`, sim/plant_params.py). In this build "
+        "either the scenario schema refuses the `plant:` key or the run flies the nominal "
+        "plant anyway (its log equals the nominal run's: the key is not wired to the plant "
+        "yet); once the plant takes it, `yak54sim reproduce` flies them and reports their "
+        "figures in the tables above. The runs:"
     )
     rep.bullets(sorted(set(pending)))
 

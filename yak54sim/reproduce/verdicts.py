@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+import numpy as np
 import pandas as pd
 
 from yak54sim.reproduce import bands
@@ -95,6 +96,21 @@ def pending_reason(exp: Experiment, variant: Variant) -> str | None:
     return None
 
 
+NOT_APPLIED = "plant.cy0 (accepted by the scenario but not applied to the plant in this build)"
+"""A plant variant that flew exactly the nominal plant: its key is not wired to the plant yet."""
+
+
+def _unchanged(variant: Mapping[str, pd.DataFrame], base: Mapping[str, pd.DataFrame]) -> bool:
+    """True when every role's variant log has the same true bank as the base run's (a plant
+    change that reached the plant always changes the trim bank: Cy0 is balanced by a bank)."""
+    if not variant or set(variant) != set(base):
+        return False
+    return all(
+        np.array_equal(variant[r]["true_phi_rad"].to_numpy(), base[r]["true_phi_rad"].to_numpy())
+        for r in variant
+    )
+
+
 @dataclass(frozen=True)
 class Backing:
     """A backing variant's value for one outside row."""
@@ -120,6 +136,9 @@ def back(
             continue
         roles = variant_roles(exp, v)
         logs = logs_of(roles, flown)
+        if v.cause == "plant uncertainty" and _unchanged(logs, logs_of(exp.runs, flown)):
+            out.append(Backing(v, None, bands.NOT_RUN, pending=NOT_APPLIED))
+            continue
         statuses = {flown[s.key].status for s in roles.values() if s.key in flown}
         try:
             ours = row.measure(logs)
