@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, OK, OUTPUT_ERROR
 from yak54sim.sweep import stats
 from yak54sim.sweep.retention import rerun_command
