@@ -31,7 +31,6 @@ import numpy as np
 
 from autopilot.longitudinal import AirspeedHold, AltitudeHold, YawDamper
 from autopilot.registry import make_roll_autopilot
-from guidance.path import PathManager
 from guidance.registry import make_law
 from sim.sensors import SensorSuite
 from sim.wind import WindField
@@ -189,10 +188,7 @@ class Chain:
         self._sensor_params = scenario.sensor_params()
         self._wind_params = scenario.wind_params()
         self.reset(seed)  # the seeded parts first: the generator's order is sensors, wind
-        mission, schedule = scenario.mission()
-        self.path = PathManager(
-            mission, schedule, switch_lead_s=scenario.mission_spec.switch_lead_s
-        )
+        self.path = scenario.path_manager()
         self.law = make_law(scenario.guidance.law, scenario.guidance_overrides())
         self.roll = make_roll_autopilot(scenario.autopilot.roll.law, scenario.roll_overrides())
         self.altitude_hold = AltitudeHold(scenario.altitude_params(trim))

@@ -205,7 +205,11 @@ class Scenario(Section):
         """A fresh guidance.path.PathManager of the mission and its schedule."""
         from guidance.path import PathManager
 
-        return PathManager(*self.mission(), switch_lead_s=self.mission_spec.switch_lead_s)
+        return PathManager(
+            *self.mission(),
+            switch_lead_s=self.mission_spec.switch_lead_s,
+            chi_r_dot=self.mission_spec.chi_r_dot,
+        )
 
     def plant_ic(self) -> dict[str, Any]:
         """Keyword arguments of sim.plant.InitialConditions: SI, course in radians; the home
