@@ -153,6 +153,12 @@ class MissionSpec(_OneMission):
         ge=0.0,
         le=5.0,
     )
+    chi_r_dot: Literal["thesis", "projection"] = spec_field(
+        "thesis",
+        "-",
+        "chi_R_dot handed to guidance on arcs: thesis (+-V/R everywhere, (2.50)) or projection "
+        "(the projection point's rate kappa V cos(chi_E)/(1 - kappa y), guidance.path)",
+    )
 
     @model_validator(mode="after")
     def _sorted(self) -> MissionSpec:
