@@ -1,0 +1,23 @@
+"""Flight logs: the documented flight-log format, importers for PX4 ULog and ArduPilot DataFlash,
+steady-wind estimation from ground speed versus course, the flight-vs-simulation comparison
+(closed loop and open-loop replay) and the flight-conditioned Monte Carlo.
+
+Modules (each holds one thing):
+
+* :mod:`yak54sim.flight.format`: the column table (required / optional) and the sidecar schema;
+  generates ``docs/flight-log-format.md``.
+* :mod:`yak54sim.flight.reader`: reading a log with its checks (:func:`read_flight_log`).
+* :mod:`yak54sim.flight.resample`: latest-sample resampling onto a uniform grid (importers).
+* :mod:`yak54sim.flight.geo`: latitude/longitude to north/east of an origin.
+* :mod:`yak54sim.flight.attitude`: quaternion to roll/pitch/yaw.
+* :mod:`yak54sim.flight.ulog` and :mod:`yak54sim.flight.dataflash`: the importers.
+* :mod:`yak54sim.flight.wind`: steady wind from ground speed versus course, or the wind triangle.
+* :mod:`yak54sim.flight.align` and :mod:`yak54sim.flight.differences`: aligning two logs and their
+  per-segment differences.
+* :mod:`yak54sim.flight.replay`: the scenario built from a flight, the closed-loop run and the
+  open-loop replay of the logged commands.
+* :mod:`yak54sim.flight.report`: ``report.md`` / ``report.html`` of a comparison.
+* :mod:`yak54sim.flight.envelope`: the flight-conditioned Monte Carlo.
+* :mod:`yak54sim.flight.cli`: the subcommands ``import-log``, ``estimate-wind``,
+  ``compare-flight``.
+"""

@@ -1,0 +1,345 @@
+"""The flight-log format: the CSV a flight data logger writes and its sidecar JSON.
+
+This module is the single source of ``docs/flight-log-format.md`` (``yak54sim docs``). A flight
+log is a CSV with a header row, one row per sample time, SI units with the unit in the column
+name, angles in radians; every column name is one of the simulator's ``run.csv`` (``sim.log``)
+except the few flight-only columns marked below, so the simulator's ``run.csv`` is a superset of
+the required columns and every tool reads both. Beside ``NAME.csv`` lies ``NAME.json``, the
+sidecar (:class:`Sidecar`): origin, frames, wind convention, source, firmware, schema version
+and time offset.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import typing
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+SCHEMA = "yak54sim-flight-log"
+SCHEMA_VERSION = 1
+
+Kind = Literal["time", "position", "velocity", "angle", "bounded_angle", "rate", "surface", "other"]
+
+
+@dataclass(frozen=True)
+class FlightColumn:
+    """One column of the flight-log format.
+
+    ``kind`` drives the reader's range checks: an ``angle`` column beyond 2 pi + 0.1, a
+    ``bounded_angle`` (roll, pitch, reference roll) beyond pi + 0.01, a ``surface`` deflection
+    beyond pi/2 and a ``rate`` beyond 35 rad/s (2000 deg/s, a gyro's full scale) are taken for
+    degrees (or deg/s) written where radians are expected.
+    """
+
+    name: str
+    required: bool
+    kind: Kind
+    description: str
+    flight_only: bool = False
+    """True for the few columns the simulator's run.csv does not have."""
+
+
+def _req(name: str, kind: Kind, desc: str) -> FlightColumn:
+    return FlightColumn(name, True, kind, desc)
+
+
+def _opt(name: str, kind: Kind, desc: str, flight_only: bool = False) -> FlightColumn:
+    return FlightColumn(name, False, kind, desc, flight_only)
+
+
+COLUMNS: tuple[FlightColumn, ...] = (
+    _req("t_s", "time", "time since the start of the log, s (strictly increasing)"),
+    _req("gps_north_m", "position", "GPS position north of the sidecar origin, m"),
+    _req("gps_east_m", "position", "GPS position east of the origin, m"),
+    _req("gps_alt_m", "position", "GPS altitude above the origin, m (up positive)"),
+    _req("gps_vn_mps", "velocity", "GPS ground velocity north, m/s"),
+    _req("gps_ve_mps", "velocity", "GPS ground velocity east, m/s"),
+    _req("ahrs_phi_rad", "bounded_angle", "roll angle, rad (right wing down positive)"),
+    _req("ahrs_theta_rad", "bounded_angle", "pitch angle, rad (nose up positive)"),
+    _req("ahrs_psi_rad", "angle", "heading (yaw), rad, clockwise from north"),
+    _req("ahrs_p_radps", "rate", "body roll rate, rad/s"),
+    _req("ahrs_q_radps", "rate", "body pitch rate, rad/s"),
+    _req("ahrs_r_radps", "rate", "body yaw rate, rad/s"),
+    _req("delta_a_cmd_rad", "surface", "aileron command, rad (positive: positive rolling moment)"),
+    _req("delta_e_cmd_rad", "surface", "elevator command, rad (positive trailing edge down)"),
+    _req("delta_r_cmd_rad", "surface", "rudder command, rad (positive trailing edge left)"),
+    _req("throttle_cmd", "other", "throttle command, 0..1"),
+    _opt("gps_ground_speed_mps", "velocity", "GPS ground speed, m/s (default: from vn, ve)"),
+    _opt("gps_course_rad", "angle", "GPS course atan2(ve, vn), rad (default: from vn, ve)"),
+    _opt("ahrs_vn_mps", "velocity", "estimator NED velocity north, m/s"),
+    _opt("ahrs_ve_mps", "velocity", "estimator NED velocity east, m/s"),
+    _opt("ahrs_vd_mps", "velocity", "estimator NED velocity down, m/s"),
+    _opt("baro_alt_m", "position", "barometric altitude above the origin, m"),
+    _opt("pitot_airspeed_mps", "velocity", "measured true airspeed, m/s"),
+    _opt("phi_ref_rad", "bounded_angle", "roll reference of the lateral guidance, rad"),
+    _opt("mission_index", "other", "index of the active mission"),
+    _opt("leg_index", "other", "index of the active leg/segment of the mission"),
+    _opt("y_m", "position", "cross-track error the guidance saw, m (positive right of path)"),
+    _opt("chi_e_rad", "angle", "intercept course chi - chi_R the guidance saw, rad"),
+    _opt("chi_r_rad", "angle", "reference course of the active segment, rad"),
+    _opt("sigma", "other", "the guidance law's sliding variable"),
+    _opt("aileron_rad", "surface", "aileron position (servo feedback), rad"),
+    _opt(
+        "auto_engaged",
+        "other",
+        "1 while automatic lateral guidance is engaged (mission, loiter, return), 0 otherwise; "
+        "a simulated run.csv has no such column and is automatic throughout",
+        flight_only=True,
+    ),
+    _opt(
+        "in_air",
+        "other",
+        "1 while the autopilot's land detector says airborne, 0 on the ground",
+        flight_only=True,
+    ),
+    _opt(
+        "est_wind_n_mps",
+        "velocity",
+        "the autopilot's own wind estimate, north (the vector the air moves TO), m/s",
+        flight_only=True,
+    ),
+    _opt("est_wind_e_mps", "velocity", "the same estimate, east, m/s", flight_only=True),
+)
+
+BY_NAME: dict[str, FlightColumn] = {c.name: c for c in COLUMNS}
+REQUIRED: tuple[str, ...] = tuple(c.name for c in COLUMNS if c.required)
+OPTIONAL: tuple[str, ...] = tuple(c.name for c in COLUMNS if not c.required)
+NAMES: tuple[str, ...] = tuple(c.name for c in COLUMNS)
+INT_COLUMNS = frozenset({"mission_index", "leg_index", "auto_engaged", "in_air"})
+
+RANGE_LIMITS: dict[str, tuple[float, str]] = {
+    "angle": (2.0 * math.pi + 0.1, "rad"),
+    "bounded_angle": (math.pi + 0.01, "rad"),
+    "surface": (math.pi / 2.0, "rad"),
+    "rate": (35.0, "rad/s"),
+}
+"""kind -> (largest plausible |value| in radians, unit): beyond it the column is in degrees."""
+
+
+# ---- sidecar --------------------------------------------------------------------------------
+
+
+class _M(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Origin(_M):
+    """The point the north/east/altitude columns are measured from."""
+
+    lat_deg: float = Field(..., ge=-90.0, le=90.0, description="geodetic latitude, deg")
+    lon_deg: float = Field(..., ge=-180.0, le=180.0, description="longitude, deg")
+    alt_msl_m: float = Field(
+        ..., ge=-500.0, le=9000.0, description="altitude above mean sea level, m"
+    )
+
+
+class Frames(_M):
+    """Frames of the columns (fixed by the format; stated so a reader need not guess)."""
+
+    position: Literal["ned_from_origin"] = Field(
+        "ned_from_origin", description="north/east of the origin (local tangent plane), up"
+    )
+    velocity: Literal["ned"] = Field("ned", description="north, east, down, m/s")
+    attitude: Literal["zyx_euler_body_frd_to_ned"] = Field(
+        "zyx_euler_body_frd_to_ned",
+        description="roll, pitch, yaw (3-2-1) of the body frame (x forward, y right, z down)",
+    )
+    rates: Literal["body_frd"] = Field("body_frd", description="p, q, r about body x, y, z")
+
+
+class Source(_M):
+    """Where the log came from."""
+
+    kind: Literal["px4-ulog", "ardupilot-dataflash", "yak54sim", "other"] = Field(
+        ..., description="what wrote the original log"
+    )
+    file: str = Field("", description="the original file name")
+    sha256: str = Field("", description="SHA-256 of the original file")
+    simulated: bool = Field(False, description="true for a log the simulator wrote")
+
+
+class Sidecar(_M):
+    """``NAME.json`` beside ``NAME.csv``."""
+
+    schema_name: Literal["yak54sim-flight-log"] = Field(
+        SCHEMA, alias="schema", description="always yak54sim-flight-log"
+    )
+    schema_version: int = Field(
+        SCHEMA_VERSION, ge=1, le=SCHEMA_VERSION, description="version of this format"
+    )
+    origin: Origin = Field(..., description="origin of the position columns")
+    frames: Frames = Field(default_factory=Frames, description="frames of the columns")
+    wind_convention: Literal["to"] = Field(
+        "to",
+        description="wind components (est_wind_*) are the vector the air moves TO (as PX4 and "
+        "ArduPilot log them; a wind FROM 30 deg has negative north and east components)",
+    )
+    source: Source = Field(..., description="the original log")
+    firmware: str = Field("", description="autopilot firmware and version")
+    vehicle: str = Field("", description="vehicle type as the log states it")
+    time_offset_s: float = Field(
+        0.0, description="autopilot time (since boot) at t_s = 0, s: t_autopilot = t_s + offset"
+    )
+    start_utc: str = Field("", description="UTC time of t_s = 0 (ISO 8601), when known")
+    surface_throws_deg: dict[str, float] = Field(
+        default_factory=dict,
+        description="deflection at full normalized command used to convert the autopilot's "
+        "normalized surface commands to radians (aileron, elevator, rudder), deg",
+    )
+    notes: list[str] = Field(
+        default_factory=list, description="what the importer found missing or assumed"
+    )
+
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+    def to_json(self) -> str:
+        """The sidecar as indented JSON (key ``schema`` first)."""
+        return json.dumps(self.model_dump(mode="json", by_alias=True), indent=2) + "\n"
+
+
+class SidecarError(ValueError):
+    """A sidecar that does not follow the schema; the message names the file and the key."""
+
+
+def sidecar_path(csv_path: Path) -> Path:
+    """``NAME.json`` beside ``NAME.csv``."""
+    return Path(csv_path).with_suffix(".json")
+
+
+def read_sidecar(path: Path) -> Sidecar:
+    """Read and validate a sidecar; :class:`SidecarError` names the file and the bad key."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise SidecarError(f"{path}: cannot read the sidecar: {exc.strerror or exc}") from None
+    except json.JSONDecodeError as exc:
+        raise SidecarError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    try:
+        return Sidecar.model_validate(data)
+    except ValidationError as exc:
+        msgs = []
+        for err in exc.errors():
+            key = ".".join(str(p) for p in err["loc"]) or "(top level)"
+            msgs.append(f"{key}: {err['msg']}")
+        raise SidecarError(f"{path}: sidecar " + "; ".join(msgs)) from None
+
+
+def write_sidecar(sidecar: Sidecar, path: Path) -> None:
+    """Write a sidecar atomically."""
+    tmp = Path(path).with_name(Path(path).name + ".part")
+    tmp.write_text(sidecar.to_json(), encoding="utf-8")
+    tmp.replace(path)
+
+
+# ---- generated page -------------------------------------------------------------------------
+
+
+def _sidecar_rows(model: type[BaseModel], prefix: str = "") -> list[str]:
+    rows = []
+    for name, info in model.model_fields.items():
+        key = prefix + (info.alias or name)
+        ann = info.annotation
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            rows.append(f"| `{key}` | object | {info.description} |")
+            rows += _sidecar_rows(ann, key + ".")
+            continue
+        if info.is_required():
+            default = "required"
+        elif info.default_factory is not None:
+            default = "`" + json.dumps(info.default_factory()) + "`"
+        else:
+            default = "`" + json.dumps(info.default) + "`"
+        choices = typing.get_args(ann) if typing.get_origin(ann) is Literal else ()
+        if choices:
+            text = "one of " + ", ".join(f"`{c}`" for c in choices)
+        else:
+            text = getattr(ann, "__name__", None) or str(ann).replace("typing.", "")
+        rows.append(f"| `{key}` | {text} ({default}) | {info.description} |")
+    return rows
+
+
+def markdown_doc() -> str:
+    """``docs/flight-log-format.md``, generated from :data:`COLUMNS` and :class:`Sidecar`."""
+    lines = [
+        "# Flight log format (`flight.csv` + `flight.json`)",
+        "",
+        "Generated from `yak54sim/flight/format.py` by `yak54sim docs`; do not edit by hand.",
+        "",
+        "The CSV a flight data logger writes so that `yak54sim estimate-wind` and",
+        "`yak54sim compare-flight` can read it, and what `yak54sim import-log` makes of a PX4",
+        "ULog or an ArduPilot DataFlash log. Comma-separated with a header row; SI units with",
+        "the unit in the column name; angles in radians; an empty field is a missing sample.",
+        "Each column holds the latest sample of its source at the row's time (no",
+        "interpolation); a source that fell silent for longer than its allowed age leaves the",
+        "field empty rather than repeating a stale value.",
+        "",
+        "Every column name is also a column of the simulator's `run.csv` (docs/log-format.md)",
+        "except the flight-only ones marked below, so a simulated `run.csv` is a superset of",
+        "the required columns and every tool reads both. Extra columns are kept and ignored.",
+        "",
+        "Reading a log checks it (`yak54sim.flight.reader`): a missing required column, a",
+        "time column that does not strictly increase, a non-numeric value and a column in",
+        "degrees where radians are expected (found by range, below) stop it with exit code 2;",
+        "gaps in time (a step longer than five times the median step) and empty fields are",
+        "reported, and tools never interpolate across a gap.",
+        "",
+        "Sign conventions are those of run.csv: NED earth frame, body frame x forward, y",
+        "right, z down; roll positive right wing down; y positive right of the path.",
+        "",
+        "## Columns",
+        "",
+        "| column | required | in run.csv | range check | description |",
+        "|---|---|---|---|---|",
+    ]
+    for c in COLUMNS:
+        limit = RANGE_LIMITS.get(c.kind)
+        check = f"\\|x\\| <= {limit[0]:.3g} {limit[1]}" if limit else "-"
+        lines.append(
+            f"| `{c.name}` | {'yes' if c.required else 'no'} | "
+            f"{'no (flight only)' if c.flight_only else 'yes'} | {check} | {c.description} |"
+        )
+    lines += [
+        "",
+        "A range check cannot see degrees in a column whose values stay small (a roll that",
+        "never exceeds 3 degrees reads as 3 radians only if written in degrees): the checks",
+        "catch the common case, a whole flight logged in degrees.",
+        "",
+        f"## Sidecar (`NAME.json`, schema `{SCHEMA}` version {SCHEMA_VERSION})",
+        "",
+        "| key | type (default) | description |",
+        "|---|---|---|",
+        *_sidecar_rows(Sidecar),
+        "",
+        "A simulator run folder has no sidecar; its origin is the scenario's home point",
+        "(`scenario.yaml` beside `run.csv`), and without one the origin is unknown, which only",
+        "matters for writing latitude and longitude back.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+FLOAT_FORMAT = "%.10g"
+"""CSV float format, the same as the simulator's run.csv."""
+
+
+def write_flight_csv(frame: Any, csv_path: Path, sidecar: Sidecar) -> None:
+    """Write ``frame`` (a DataFrame with format columns, in :data:`NAMES` order first) as
+    ``csv_path`` and its sidecar beside it; both through temporary names, the CSV last renamed
+    after the sidecar so a reader never pairs a new CSV with an old sidecar."""
+    csv_path = Path(csv_path)
+    cols = [c for c in NAMES if c in frame.columns] + [c for c in frame.columns if c not in BY_NAME]
+    out = frame[cols].copy()
+    for name in INT_COLUMNS & set(cols):
+        if out[name].notna().all():
+            out[name] = out[name].astype("int64")
+        else:
+            out[name] = out[name].astype("Int64")
+    tmp = csv_path.with_name(csv_path.name + ".part")
+    out.to_csv(tmp, index=False, float_format=FLOAT_FORMAT, na_rep="")
+    write_sidecar(sidecar, sidecar_path(csv_path))
+    tmp.replace(csv_path)

@@ -1,0 +1,42 @@
+"""Latitude/longitude to north/east of an origin (local tangent plane on the WGS-84 ellipsoid).
+
+The flat-earth approximation with the ellipsoid's radii of curvature at the origin: north =
+(lat - lat0) (M + h0), east = (lon - lon0) (N + h0) cos(lat0), where M and N are the meridian and
+prime-vertical radii. Over the few kilometres of a UAV flight the error is a few centimetres per
+kilometre squared, far below GPS noise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+WGS84_A_M = 6378137.0
+"""WGS-84 semi-major axis, m."""
+WGS84_E2 = 6.69437999014e-3
+"""WGS-84 first eccentricity squared."""
+
+
+def radii_m(lat0_rad: float) -> tuple[float, float]:
+    """(meridian radius M, prime-vertical radius N) at latitude ``lat0_rad``, m."""
+    s2 = math.sin(lat0_rad) ** 2
+    n = WGS84_A_M / math.sqrt(1.0 - WGS84_E2 * s2)
+    m = WGS84_A_M * (1.0 - WGS84_E2) / (1.0 - WGS84_E2 * s2) ** 1.5
+    return m, n
+
+
+def ne_from_latlon(
+    lat_deg: np.ndarray,
+    lon_deg: np.ndarray,
+    lat0_deg: float,
+    lon0_deg: float,
+    alt0_m: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """North and east of the origin, m, for positions in degrees (the logs' boundary unit)."""
+    lat0 = math.radians(lat0_deg)
+    m, n = radii_m(lat0)
+    dlat = np.radians(np.asarray(lat_deg, dtype=float) - lat0_deg)
+    dlon = np.asarray(lon_deg, dtype=float) - lon0_deg
+    dlon = np.radians((dlon + 180.0) % 360.0 - 180.0)
+    return dlat * (m + alt0_m), dlon * (n + alt0_m) * math.cos(lat0)

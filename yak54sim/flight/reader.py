@@ -1,0 +1,243 @@
+"""Reading a flight log (or a simulator ``run.csv``) with its checks.
+
+:func:`read_flight_log` returns a :class:`FlightLog` or raises :class:`FlightLogError` (exit code
+2, bad input) with one message per problem that stops it:
+
+* the file cannot be read or is not a CSV with a header;
+* a required column (``yak54sim.flight.format.REQUIRED``) is missing;
+* a column holds text where a number is expected;
+* ``t_s`` does not strictly increase (the rows where it steps back or repeats are named);
+* a column in degrees where radians are expected (found by range, ``format.RANGE_LIMITS``);
+* fewer than two rows.
+
+What does not stop it is reported in :attr:`FlightLog.warnings`: gaps in time (a step longer than
+:data:`GAP_FACTOR` times the median step; listed, and never interpolated across: tools split the
+log into :meth:`FlightLog.segments` there), empty fields in required columns, no
+``auto_engaged`` column in a flight log.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from yak54sim.flight import format as fmt
+
+GAP_FACTOR = 5.0
+"""A time step longer than this many median steps is a gap."""
+MIN_GAP_S = 0.1
+"""... and longer than this (so that jitter of a fast logger is not a gap)."""
+
+
+class FlightLogError(ValueError):
+    """A log that cannot be used; ``str()`` is the message (it names the file)."""
+
+
+@dataclass(frozen=True)
+class Gap:
+    """A gap in time: no row between ``start_s`` and ``end_s``; ``row`` is the first after it."""
+
+    start_s: float
+    end_s: float
+    row: int
+
+    @property
+    def length_s(self) -> float:
+        return self.end_s - self.start_s
+
+
+@dataclass(frozen=True)
+class FlightLog:
+    """A checked log: every format column present (optional ones absent from the file are
+    NaN), extra columns kept; SI, radians."""
+
+    frame: pd.DataFrame
+    path: Path
+    sidecar: fmt.Sidecar | None
+    simulated: bool
+    gaps: tuple[Gap, ...] = ()
+    warnings: tuple[str, ...] = ()
+    present: frozenset[str] = field(default_factory=frozenset)
+    """Format columns that the file itself holds (not filled in by the reader)."""
+
+    @property
+    def t_s(self) -> np.ndarray:
+        return self.frame["t_s"].to_numpy(dtype=float)
+
+    def segments(self) -> list[tuple[int, int]]:
+        """Row ranges ``[start, stop)`` between gaps (the whole log when it has none)."""
+        edges = [0] + [g.row for g in self.gaps] + [len(self.frame)]
+        return [(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
+
+    def has(self, column: str) -> bool:
+        """True when the column holds at least one finite value."""
+        return column in self.frame and bool(np.isfinite(self.frame[column].to_numpy()).any())
+
+
+def _numeric(df: pd.DataFrame, path: Path) -> pd.DataFrame:
+    errors = []
+    out = {}
+    for name in df.columns:
+        col = df[name]
+        if name in fmt.BY_NAME and not pd.api.types.is_numeric_dtype(col):
+            conv = pd.to_numeric(col, errors="coerce")
+            bad = col.notna() & conv.isna() & (col.astype(str).str.strip() != "")
+            if bad.any():
+                i = int(np.flatnonzero(bad.to_numpy())[0])
+                errors.append(
+                    f"column {name} holds text where a number is expected "
+                    f"(row {i + 1}: {str(col.iloc[i])!r})"
+                )
+            col = conv
+        out[name] = col
+    if errors:
+        raise FlightLogError(f"{path}: " + "; ".join(errors))
+    return pd.DataFrame(out)
+
+
+def find_gaps(t: np.ndarray) -> tuple[Gap, ...]:
+    """Steps of ``t`` longer than :data:`GAP_FACTOR` median steps (and :data:`MIN_GAP_S`)."""
+    if len(t) < 3:
+        return ()
+    dt = np.diff(t)
+    limit = max(GAP_FACTOR * float(np.median(dt)), MIN_GAP_S)
+    return tuple(Gap(float(t[i]), float(t[i + 1]), int(i + 1)) for i in np.flatnonzero(dt > limit))
+
+
+def degree_columns(df: pd.DataFrame) -> list[str]:
+    """Messages for the columns whose range says degrees where radians are expected."""
+    out = []
+    for c in fmt.COLUMNS:
+        limit = fmt.RANGE_LIMITS.get(c.kind)
+        if limit is None or c.name not in df:
+            continue
+        values = df[c.name].to_numpy(dtype=float)
+        finite = values[np.isfinite(values)]
+        if finite.size == 0:
+            continue
+        worst = float(np.max(np.abs(finite)))
+        if worst > limit[0]:
+            unit = "deg/s" if c.kind == "rate" else "deg"
+            out.append(
+                f"column {c.name} reaches |{worst:.4g}|, beyond {limit[0]:.3g} {limit[1]}: it "
+                f"looks like {unit}; the format wants {limit[1]} (convert the column, or "
+                "re-import the log)"
+            )
+    return out
+
+
+def _is_simulated(df: pd.DataFrame, sidecar: fmt.Sidecar | None) -> bool:
+    if sidecar is not None:
+        return sidecar.source.simulated
+    return "step" in df and "true_north_m" in df and bool(df["true_north_m"].notna().any())
+
+
+def read_flight_log(path: str | Path, sidecar: str | Path | None = None) -> FlightLog:
+    """Read and check ``path``; the sidecar defaults to ``NAME.json`` beside it (optional)."""
+    path = Path(path)
+    try:
+        df = pd.read_csv(path, low_memory=False)
+    except FileNotFoundError:
+        raise FlightLogError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise FlightLogError(f"{path}: is a directory, not a CSV log") from None
+    except OSError as exc:
+        raise FlightLogError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except pd.errors.EmptyDataError:
+        raise FlightLogError(f"{path}: empty file (a CSV with a header row is expected)") from None
+    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise FlightLogError(f"{path}: not a readable CSV ({exc})") from None
+    df.columns = [str(c).strip() for c in df.columns]
+
+    side_path = Path(sidecar) if sidecar is not None else fmt.sidecar_path(path)
+    side = None
+    if sidecar is not None or side_path.is_file():
+        try:
+            side = fmt.read_sidecar(side_path)
+        except fmt.SidecarError as exc:
+            raise FlightLogError(str(exc)) from None
+
+    missing = [n for n in fmt.REQUIRED if n not in df.columns]
+    if missing:
+        raise FlightLogError(
+            f"{path}: missing required column{'s' if len(missing) > 1 else ''} "
+            f"{', '.join(missing)} (docs/flight-log-format.md lists them)"
+        )
+    df = _numeric(df, path)
+    if len(df) < 2:
+        raise FlightLogError(f"{path}: {len(df)} data row(s); a log needs at least two")
+
+    t = df["t_s"].to_numpy(dtype=float)
+    if not np.isfinite(t).all():
+        i = int(np.flatnonzero(~np.isfinite(t))[0])
+        raise FlightLogError(f"{path}: t_s is empty or not finite at row {i + 1}")
+    steps = np.diff(t)
+    back = np.flatnonzero(steps <= 0.0)
+    if back.size:
+        rows = ", ".join(
+            f"row {i + 2} (t_s {t[i]:.6g} -> {t[i + 1]:.6g})" for i in back[:3].tolist()
+        )
+        more = f" and {back.size - 3} more" if back.size > 3 else ""
+        raise FlightLogError(
+            f"{path}: t_s must strictly increase; it steps back or repeats at {rows}{more}"
+        )
+
+    wrong = degree_columns(df)
+    if wrong:
+        raise FlightLogError(f"{path}: " + "; ".join(wrong))
+
+    warnings: list[str] = []
+    gaps = find_gaps(t)
+    if gaps:
+        listed = ", ".join(f"{g.start_s:.3f}-{g.end_s:.3f} s" for g in gaps[:5])
+        more = f" and {len(gaps) - 5} more" if len(gaps) > 5 else ""
+        warnings.append(
+            f"{len(gaps)} gap(s) in time (no rows for {listed}{more}); not interpolated: "
+            "the log is split into segments there"
+        )
+    for name in fmt.REQUIRED[1:]:
+        nan = int(df[name].isna().sum())
+        if nan == len(df):
+            warnings.append(f"column {name} is empty throughout (the source had no such data)")
+        elif nan:
+            warnings.append(f"column {name} is empty in {nan} of {len(df)} rows")
+
+    present = frozenset(n for n in fmt.NAMES if n in df.columns)
+    simulated = _is_simulated(df, side)
+    for name in fmt.NAMES:
+        if name not in df.columns:
+            df[name] = np.nan
+    if "gps_ground_speed_mps" not in present:
+        df["gps_ground_speed_mps"] = np.hypot(df["gps_vn_mps"], df["gps_ve_mps"])
+    if "gps_course_rad" not in present:
+        df["gps_course_rad"] = np.arctan2(df["gps_ve_mps"], df["gps_vn_mps"])
+    if "auto_engaged" not in present:
+        df["auto_engaged"] = 1.0
+        if not simulated:
+            warnings.append(
+                "no auto_engaged column: the whole log is taken as automatic flight"
+            )
+    order = list(fmt.NAMES) + [c for c in df.columns if c not in fmt.BY_NAME]
+    return FlightLog(
+        frame=df[order],
+        path=path,
+        sidecar=side,
+        simulated=simulated,
+        gaps=gaps,
+        warnings=tuple(warnings),
+        present=present,
+    )
+
+
+def auto_start_s(log: FlightLog) -> float:
+    """Time automatic flight starts: the first row with ``auto_engaged`` = 1 (and airborne
+    where ``in_air`` is logged); NaN when there is none (no flight phase)."""
+    auto = log.frame["auto_engaged"].to_numpy(dtype=float) > 0.5
+    if log.has("in_air"):
+        auto &= log.frame["in_air"].to_numpy(dtype=float) > 0.5
+    idx = np.flatnonzero(auto)
+    return float(log.t_s[idx[0]]) if idx.size else math.nan

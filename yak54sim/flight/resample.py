@@ -1,0 +1,38 @@
+"""Latest-sample resampling of a logged signal onto a uniform time grid (the importers).
+
+Each grid time gets the most recent sample at or before it, the way the simulator's run.csv
+holds "the latest sample at the loop step". A sample older than ``max_age_s`` is not repeated:
+the field is NaN, so a source that fell silent shows as empty instead of a stale constant, and
+nothing is interpolated across a gap.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def latest(
+    t_grid_s: np.ndarray, t_src_s: np.ndarray, values: np.ndarray, max_age_s: float
+) -> np.ndarray:
+    """Values of the latest source sample at each grid time (NaN before the first sample or
+    when the latest is older than ``max_age_s``). ``t_src_s`` must be non-decreasing."""
+    t_src = np.asarray(t_src_s, dtype=float)
+    vals = np.asarray(values, dtype=float)
+    out = np.full(len(t_grid_s), np.nan)
+    if t_src.size == 0:
+        return out
+    idx = np.searchsorted(t_src, t_grid_s, side="right") - 1
+    ok = idx >= 0
+    age = np.where(ok, t_grid_s - t_src[np.clip(idx, 0, None)], np.inf)
+    ok &= age <= max_age_s
+    out[ok] = vals[idx[ok]]
+    return out
+
+
+def max_age_for(t_src_s: np.ndarray, factor: float = 3.0, floor_s: float = 0.25) -> float:
+    """Allowed age of a source: ``factor`` times its median sample period, at least
+    ``floor_s`` (a 4 Hz GPS gets 0.75 s; a source silent longer than that is a gap)."""
+    t = np.asarray(t_src_s, dtype=float)
+    if t.size < 2:
+        return floor_s
+    return max(factor * float(np.median(np.diff(t))), floor_s)
