@@ -1,0 +1,81 @@
+"""``yak54sim estimate-wind LOG.csv``: the steady wind of a flight (or simulated) log from
+ground speed versus course (the circle of Figure 4.16) or the wind triangle."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from yak54sim.cli import subcommand_parser
+from yak54sim.exit_codes import BAD_INPUT, FAILED, OK, OUTPUT_ERROR
+from yak54sim.flight.cli import error, print_json, warn
+
+
+def main(argv: Sequence[str] | None = None, prog: str = "yak54sim estimate-wind") -> int:
+    ap = subcommand_parser(
+        prog,
+        "Estimate the steady wind of a log: the circle fit of ground speed versus course "
+        "(no airspeed needed; needs turns covering at least 270 deg of course) or the wind "
+        "triangle (airspeed and heading logged). Exit 1 when the log does not determine the "
+        "wind (the reason is printed).",
+    )
+    ap.add_argument("log", type=Path, help="flight-log CSV (or a simulator run.csv)")
+    ap.add_argument(
+        "--method",
+        choices=("auto", "circle", "triangle"),
+        default="auto",
+        help="auto (default): the triangle when airspeed is logged, else the circle",
+    )
+    ap.add_argument("--start", type=float, help="use fixes from this t_s on, s")
+    ap.add_argument("--end", type=float, help="use fixes up to this t_s, s")
+    ap.add_argument("--out", type=Path, help="folder for wind.png (Vg vs chi with the fit) "
+                    "and wind.json")
+    ap.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    args = ap.parse_args(argv)
+
+    from yak54sim.flight.reader import FlightLogError, read_flight_log
+    from yak54sim.flight.wind import WindRefused, estimate_wind, plot_ground_speed
+
+    try:
+        log = read_flight_log(args.log)
+    except FlightLogError as exc:
+        error(prog, str(exc))
+        return BAD_INPUT
+    if not args.quiet and not args.json:
+        for w in log.warnings:
+            warn(prog, w)
+    try:
+        est = estimate_wind(log, method=args.method, t_start_s=args.start, t_end_s=args.end)
+    except WindRefused as exc:
+        if args.json:
+            print_json({"refused": str(exc), "method": args.method})
+        error(prog, f"{args.log}: no wind estimate: {exc}")
+        return FAILED
+    if args.out is not None:
+        import json
+
+        try:
+            args.out.mkdir(parents=True, exist_ok=True)
+            fig = plot_ground_speed(log, est, title=f"{args.log.name}: ground speed vs course")
+            tmp = args.out / "wind.png.part"
+            fig.savefig(tmp, format="png", dpi=110)
+            tmp.replace(args.out / "wind.png")
+            (args.out / "wind.json.part").write_text(json.dumps(est.as_dict(), indent=2) + "\n")
+            (args.out / "wind.json.part").replace(args.out / "wind.json")
+        except OSError as exc:
+            error(prog, f"cannot write into {args.out}: {exc.strerror or exc}")
+            return OUTPUT_ERROR
+    if args.json:
+        print_json(est.as_dict())
+    elif not args.quiet:
+        print(
+            f"{args.log}: wind {est.speed_mps:.2f} +/- {est.speed_std_mps:.2f} m/s from "
+            f"{est.from_deg:.1f} +/- {est.from_std_deg:.1f} deg (1 sigma), method {est.method}\n"
+            f"  airspeed {est.airspeed_mps:.2f} m/s, course coverage {est.coverage_deg:.0f} deg, "
+            f"{est.n_samples} GPS fixes ({est.n_effective:.0f} effectively independent), "
+            f"t = {est.t_start_s:.1f}-{est.t_end_s:.1f} s"
+        )
+        if args.out is not None:
+            print(f"  wrote {args.out / 'wind.png'} and {args.out / 'wind.json'}")
+    return OK
