@@ -27,6 +27,18 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     ),
     "report": ("yak54sim.report", "the plant's derived figures: trim table, b(t,x), envelope"),
     "docs": ("yak54sim.docs", "regenerate the generated reference pages under docs/"),
+    "import-log": (
+        "yak54sim.flight.cli.import_log",
+        "PX4 ULog / ArduPilot DataFlash log -> the flight-log CSV and its sidecar",
+    ),
+    "estimate-wind": (
+        "yak54sim.flight.cli.estimate_wind",
+        "steady wind of a log from ground speed vs course (or the wind triangle)",
+    ),
+    "compare-flight": (
+        "yak54sim.flight.cli.compare_flight",
+        "flight vs simulation: differences per segment, report.md and report.html",
+    ),
 }
 
 

@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 PAGES: dict[str, str] = {
     "docs/scenarios.md": "sim.scenario:schema_markdown",
     "docs/log-format.md": "sim.log:markdown_doc",
+    "docs/flight-log-format.md": "yak54sim.flight.format:markdown_doc",
 }
 """Generated page -> ``module:function`` returning its text."""
 

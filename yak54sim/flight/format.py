@@ -79,6 +79,7 @@ COLUMNS: tuple[FlightColumn, ...] = (
     _opt("phi_ref_rad", "bounded_angle", "roll reference of the lateral guidance, rad"),
     _opt("mission_index", "other", "index of the active mission"),
     _opt("leg_index", "other", "index of the active leg/segment of the mission"),
+    _opt("segment_is_arc", "other", "1 on an arc or orbit, 0 on a straight line"),
     _opt("y_m", "position", "cross-track error the guidance saw, m (positive right of path)"),
     _opt("chi_e_rad", "angle", "intercept course chi - chi_R the guidance saw, rad"),
     _opt("chi_r_rad", "angle", "reference course of the active segment, rad"),
@@ -110,7 +111,9 @@ BY_NAME: dict[str, FlightColumn] = {c.name: c for c in COLUMNS}
 REQUIRED: tuple[str, ...] = tuple(c.name for c in COLUMNS if c.required)
 OPTIONAL: tuple[str, ...] = tuple(c.name for c in COLUMNS if not c.required)
 NAMES: tuple[str, ...] = tuple(c.name for c in COLUMNS)
-INT_COLUMNS = frozenset({"mission_index", "leg_index", "auto_engaged", "in_air"})
+INT_COLUMNS = frozenset(
+    {"mission_index", "leg_index", "segment_is_arc", "auto_engaged", "in_air"}
+)
 
 RANGE_LIMITS: dict[str, tuple[float, str]] = {
     "angle": (2.0 * math.pi + 0.1, "rad"),
@@ -190,6 +193,11 @@ class Sidecar(_M):
         default_factory=dict,
         description="deflection at full normalized command used to convert the autopilot's "
         "normalized surface commands to radians (aileron, elevator, rudder), deg",
+    )
+    scenario: str = Field(
+        "",
+        description="a scenario file holding the mission, law and aircraft flown (a path "
+        "relative to the sidecar), for compare-flight; empty: give --scenario",
     )
     notes: list[str] = Field(
         default_factory=list, description="what the importer found missing or assumed"

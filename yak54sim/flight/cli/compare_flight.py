@@ -1,0 +1,87 @@
+"""``yak54sim compare-flight FLIGHT.csv [--sim RUN.csv | --scenario S.yaml]``: the flight-vs-
+simulation comparison of thesis section 4.4 as ``report.md`` and a self-contained
+``report.html``."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from yak54sim.cli import subcommand_parser
+from yak54sim.exit_codes import BAD_INPUT, FAILED, OK, OUTPUT_ERROR
+from yak54sim.flight.cli import error, print_json, warn
+
+
+def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight") -> int:
+    ap = subcommand_parser(
+        prog,
+        "Compare a flight log with simulation. With --sim, against that simulated log; "
+        "otherwise the scenario (--scenario, or the sidecar's scenario key) is flown from the "
+        "flight's initial conditions with the wind estimated from the flight, in closed loop "
+        "and as an open-loop replay of the logged surface commands. Writes OUT/report.md, "
+        "OUT/report.html and OUT/figures/. Exit 1 when a simulated run diverged.",
+    )
+    ap.add_argument("flight", type=Path, help="flight-log CSV (docs/flight-log-format.md)")
+    ap.add_argument("--sim", type=Path, help="a simulated run.csv to compare against")
+    ap.add_argument("--scenario", type=Path, help="scenario with the mission, law and aircraft")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a scenario key (repeatable), e.g. guidance.law=pigc")
+    ap.add_argument("--seed", type=int, help="noise seed of the simulated runs")
+    ap.add_argument("--align", choices=("time", "distance"), default="time",
+                    help="time from the start of automatic flight (default) or distance flown")
+    ap.add_argument("--no-replay", action="store_true", help="skip the open-loop replay")
+    ap.add_argument("--noise-runs", type=int, default=0, metavar="N",
+                    help="fly the scenario with N other seeds to measure what noise alone "
+                    "explains (default 0)")
+    ap.add_argument("--wind-method", choices=("auto", "circle", "triangle"), default="auto")
+    ap.add_argument("--out", type=Path, default=Path("compare"),
+                    help="report folder (default ./compare)")
+    ap.add_argument("--json", action="store_true", help="print the figures as one JSON object")
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    args = ap.parse_args(argv)
+    if not 0 <= args.noise_runs <= 100:
+        error(prog, f"--noise-runs {args.noise_runs}: allowed 0..100")
+        return BAD_INPUT
+
+    from yak54sim.flight.compare import CompareError, compare_flight
+    from yak54sim.flight.reader import FlightLogError
+    from yak54sim.flight.replay import ReplayError
+    from yak54sim.flight.report import summary, write_report
+
+    try:
+        cmp = compare_flight(
+            args.flight,
+            sim_path=args.sim,
+            scenario_path=args.scenario,
+            seed=args.seed,
+            replay=not args.no_replay,
+            axis=args.align,
+            noise_runs=args.noise_runs,
+            overrides=args.set,
+            wind_method=args.wind_method,
+        )
+    except (FlightLogError, CompareError, ReplayError) as exc:
+        error(prog, str(exc))
+        return BAD_INPUT
+    try:
+        md, html = write_report(cmp, args.out)
+    except OSError as exc:
+        error(prog, f"cannot write the report into {args.out}: {exc.strerror or exc}")
+        return OUTPUT_ERROR
+    if args.json:
+        print_json(summary(cmp) | {"report_md": str(md), "report_html": str(html)})
+    elif not args.quiet:
+        for note in cmp.notes:
+            warn(prog, note)
+        for s in cmp.sims:
+            d = cmp.differences[s.label].overall
+            print(
+                f"{s.label} - flight ({s.status}): "
+                + ", ".join(
+                    f"{q} max {d.max_abs[q]:.2f} RMS {d.rms[q]:.2f} {u}"
+                    for q, u in (("y", "m"), ("chi_E", "deg"), ("phi", "deg"),
+                                 ("phi_ref", "deg"), ("delta_a", "deg"))
+                )
+            )
+        print(f"wrote {md} and {html}")
+    return FAILED if any(s.status != "completed" for s in cmp.sims) else OK

@@ -1,0 +1,290 @@
+"""The flight-vs-simulation comparison (thesis section 4.4): one function, :func:`compare_flight`.
+
+1. Read the flight log (checked) and estimate its steady wind (:mod:`yak54sim.flight.wind`).
+2. The simulated side: a given simulated log (``sim_path``), or the scenario built from the
+   flight's initial conditions and estimated wind (:func:`replay.scenario_from_flight`) flown in
+   closed loop with the scenario's law, plus the open-loop replay of the logged commands.
+3. y and chi_E of a log that lacks them come from its GPS through the mission's path manager.
+4. Align on time from the start of automatic flight (or distance flown), report the
+   cross-correlation lag of the roll angle, and compute the per-segment differences.
+5. Optionally fly the scenario with ``noise_runs`` other seeds: the RMS differences a new noise
+   seed alone gives, the yardstick for "within the noise".
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from yak54sim.flight import align
+from yak54sim.flight.differences import COLUMNS as DIFF_COLUMNS
+from yak54sim.flight.differences import QUANTITIES, Differences, compare_aligned
+from yak54sim.flight.reader import FlightLog, FlightLogError, auto_start_s, read_flight_log
+from yak54sim.flight.replay import (
+    InitialState,
+    ReplayError,
+    fly_closed_loop,
+    path_columns,
+    replay_open_loop,
+    replay_supported,
+    scenario_from_flight,
+)
+from yak54sim.flight.wind import WindEstimate, WindRefused, estimate_wind
+
+FLIGHT = "flight"
+CLOSED = "sim closed loop"
+REPLAY = "sim open-loop replay"
+GIVEN = "sim log"
+
+PLOT_COLUMNS = (
+    *DIFF_COLUMNS,
+    "gps_north_m",
+    "gps_east_m",
+    "gps_vn_mps",
+    "gps_ve_mps",
+    "true_phi_rad",
+    "true_y_m",
+    "sigma",
+    "chi_r_rad",
+    "mission_index",
+    "leg_index",
+    "segment_is_arc",
+)
+LAG_COLUMN = "ahrs_phi_rad"
+TIME_STEP_S = 0.02
+DISTANCE_STEP_M = 1.0
+
+
+class CompareError(ValueError):
+    """The comparison cannot be made as asked (bad input, exit 2); the message says why."""
+
+
+@dataclass(frozen=True)
+class SimSide:
+    """One simulated log in the comparison."""
+
+    label: str
+    frame: pd.DataFrame
+    start_s: float
+    segments: tuple[tuple[int, int], ...]
+    status: str = "completed"
+    reason: str = ""
+    seed: int | None = None
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Everything the report shows."""
+
+    flight_path: Path
+    flight: FlightLog
+    flight_frame: pd.DataFrame
+    flight_start_s: float
+    sims: tuple[SimSide, ...]
+    axis: str
+    grid: np.ndarray
+    aligned: dict[str, dict[str, np.ndarray]]
+    differences: dict[str, Differences]
+    lags: dict[str, tuple[float, float]]
+    """label -> (lag in the axis unit, correlation): the roll angle's cross-correlation."""
+    wind: WindEstimate | None
+    wind_refused: str
+    scenario: Any
+    initial: InitialState | None
+    noise_rms: dict[str, float] | None
+    """quantity -> mean RMS difference between the closed-loop run and the same scenario flown
+    with another noise seed (``noise_runs`` of them); None when not computed."""
+    noise_runs: int
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def axis_unit(self) -> str:
+        return "s" if self.axis == "time" else "m"
+
+
+def _with_path_columns(
+    frame: pd.DataFrame, present: frozenset[str] | None, scenario: Any, start_s: float, what: str
+) -> tuple[pd.DataFrame, bool]:
+    has = present is None or ("y_m" in present and "chi_e_rad" in present)
+    has = has and bool(np.isfinite(frame["y_m"].to_numpy(float)).any())
+    if has:
+        return frame, False
+    if scenario is None:
+        raise CompareError(
+            f"{what} holds no y_m/chi_e_rad and no mission is known: give --scenario S.yaml "
+            "(the mission flown), or name it in the sidecar's scenario key"
+        )
+    pc = path_columns(frame, scenario, start_s)
+    out = frame.copy()
+    for c in pc.columns:
+        out[c] = pc[c].to_numpy()
+    return out, True
+
+
+def _template(
+    scenario_path: Path | None, sim_path: Path | None, flight: FlightLog, overrides: Sequence[str]
+) -> Any:
+    from sim.scenario import ScenarioError, load_scenario
+
+    path = scenario_path
+    if path is None and sim_path is not None and (sim_path.parent / "scenario.yaml").is_file():
+        path = sim_path.parent / "scenario.yaml"
+    if path is None and flight.sidecar is not None and flight.sidecar.scenario:
+        path = flight.path.parent / flight.sidecar.scenario
+    if path is None:
+        return None
+    try:
+        return load_scenario(path, overrides=tuple(overrides))
+    except ScenarioError as exc:
+        raise CompareError(str(exc)) from None
+    except FileNotFoundError:
+        raise CompareError(f"{path}: no such scenario file") from None
+
+
+def _noise_rms(
+    scenario: Any, base: pd.DataFrame, seed: int, n: int, axis: align.Axis
+) -> dict[str, float]:
+    """Mean RMS difference between ``base`` and the scenario flown with ``n`` other seeds."""
+    rms: dict[str, list[float]] = {q.name: [] for q in QUANTITIES}
+    base_tr = align.make_track(base, 0.0, [(0, len(base))], axis)
+    step = TIME_STEP_S if axis == "time" else DISTANCE_STEP_M
+    for j in range(1, n + 1):
+        other = fly_closed_loop(scenario, seed=seed + 7919 * j).log
+        tr = align.make_track(other, 0.0, [(0, len(other))], axis)
+        grid, al = align.aligned_frames({"a": base_tr, "b": tr}, PLOT_COLUMNS, step)
+        d = compare_aligned(grid, al, "a", "b")
+        for q in QUANTITIES:
+            rms[q.name].append(d.overall.rms[q.name])
+    return {k: float(np.nanmean(v)) if v else math.nan for k, v in rms.items()}
+
+
+def compare_flight(
+    flight_path: str | Path,
+    sim_path: str | Path | None = None,
+    scenario_path: str | Path | None = None,
+    seed: int | None = None,
+    replay: bool = True,
+    axis: align.Axis = "time",
+    noise_runs: int = 0,
+    overrides: Sequence[str] = (),
+    wind_method: str = "auto",
+) -> Comparison:
+    """Compare a flight log with simulation (see the module text). Raises
+    :class:`FlightLogError`, :class:`CompareError` or :class:`ReplayError` on bad input."""
+    flight_path = Path(flight_path)
+    sim_path = Path(sim_path) if sim_path is not None else None
+    scenario_path = Path(scenario_path) if scenario_path is not None else None
+    if axis not in ("time", "distance"):
+        raise CompareError(f"axis {axis!r}: use time or distance")
+    flight = read_flight_log(flight_path)
+    notes: list[str] = [f"flight log: {w}" for w in flight.warnings]
+    wind, refused = None, ""
+    try:
+        wind = estimate_wind(flight, method=wind_method)  # type: ignore[arg-type]
+    except WindRefused as exc:
+        refused = str(exc)
+        notes.append(f"no wind estimate from the flight: {exc}")
+
+    template = _template(scenario_path, sim_path, flight, overrides)
+    t_auto = auto_start_s(flight)
+    if not math.isfinite(t_auto):
+        raise CompareError(
+            f"{flight_path}: no automatic flight (auto_engaged never 1 while airborne): "
+            "nothing to compare"
+        )
+    flight_frame, computed = _with_path_columns(
+        flight.frame, flight.present, template, t_auto, str(flight_path)
+    )
+    if computed:
+        notes.append("flight y and chi_E computed from its GPS fixes and the scenario's mission")
+
+    sims: list[SimSide] = []
+    scenario, ic = None, None
+    if sim_path is not None:
+        try:
+            slog = read_flight_log(sim_path)
+        except FlightLogError as exc:
+            raise CompareError(str(exc)) from None
+        s_start = auto_start_s(slog)
+        sframe, computed = _with_path_columns(
+            slog.frame, slog.present, template, s_start, str(sim_path)
+        )
+        sims.append(SimSide(GIVEN, sframe, s_start, tuple(slog.segments())))
+        scenario = template
+    else:
+        if template is None:
+            raise CompareError(
+                "no simulated log and no scenario: give --sim RUN.csv or --scenario S.yaml "
+                "(the mission, law and aircraft to fly from the flight's initial conditions)"
+            )
+        scenario, ic, built_notes = scenario_from_flight(flight, template, wind, seed)
+        notes += built_notes
+        res = fly_closed_loop(scenario, seed=seed)
+        sims.append(
+            SimSide(CLOSED, res.log, 0.0, ((0, len(res.log)),), res.status, res.reason, res.seed)
+        )
+        if res.status != "completed":
+            notes.append(f"closed-loop run {res.status}: {res.reason}")
+        if replay:
+            if replay_supported():
+                rep = replay_open_loop(scenario, flight, t_auto, seed=seed)
+                sims.append(
+                    SimSide(
+                        REPLAY, rep.log, 0.0, ((0, len(rep.log)),), rep.status, rep.reason, rep.seed
+                    )
+                )
+                if rep.status != "completed":
+                    notes.append(f"open-loop replay {rep.status}: {rep.reason}")
+            else:
+                notes.append(
+                    "open-loop replay not run: this simulator's sim.loop.run takes no commands="
+                )
+
+    tracks = {FLIGHT: align.make_track(flight_frame, t_auto, flight.segments(), axis)}
+    for s in sims:
+        tracks[s.label] = align.make_track(s.frame, s.start_s, s.segments, axis)
+    step = TIME_STEP_S if axis == "time" else DISTANCE_STEP_M
+    grid, aligned = align.aligned_frames(tracks, PLOT_COLUMNS, step)
+    diffs = {s.label: compare_aligned(grid, aligned, FLIGHT, s.label, "s" if axis == "time" else "m") for s in sims}
+    lags = {
+        s.label: align.xcorr_lag_s(aligned[FLIGHT][LAG_COLUMN], aligned[s.label][LAG_COLUMN], step)
+        for s in sims
+    }
+    noise = None
+    if noise_runs > 0:
+        if scenario is None:
+            notes.append("no noise runs: no scenario known for the simulated log")
+        else:
+            base = sims[0].frame if sim_path is None else None
+            s_seed = scenario.seed if seed is None else int(seed)
+            if base is None:
+                base = fly_closed_loop(scenario, seed=s_seed).log
+            noise = _noise_rms(scenario, base, s_seed, noise_runs, axis)
+    return Comparison(
+        flight_path=flight_path,
+        flight=flight,
+        flight_frame=flight_frame,
+        flight_start_s=t_auto,
+        sims=tuple(sims),
+        axis=axis,
+        grid=grid,
+        aligned=aligned,
+        differences=diffs,
+        lags=lags,
+        wind=wind,
+        wind_refused=refused,
+        scenario=scenario,
+        initial=ic,
+        noise_rms=noise,
+        noise_runs=noise_runs if noise is not None else 0,
+        notes=notes,
+    )
+
+
+__all__ = ["Comparison", "CompareError", "ReplayError", "SimSide", "compare_flight"]

@@ -1,0 +1,327 @@
+"""The comparison report: ``report.md`` and a self-contained ``report.html`` (analysis/report.py)
+with tables of the differences and figures in the forms of thesis Figures 4.16-4.23.
+
+Labels follow PX4 Flight Review: a quantity the flight computer estimated is "estimated", a
+command or reference is "setpoint", the simulator's truth is "ground truth". Colours follow the
+thesis: flight in red, simulation in blue (the open-loop replay in green).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from analysis.report import Report  # noqa: E402
+from core.constants import DEG_PER_RAD  # noqa: E402
+from yak54sim.flight.compare import CLOSED, FLIGHT, GIVEN, REPLAY, Comparison  # noqa: E402
+from yak54sim.flight.differences import QUANTITIES  # noqa: E402
+from yak54sim.flight.wind import samples  # noqa: E402
+
+COLOURS = {FLIGHT: "tab:red", CLOSED: "tab:blue", GIVEN: "tab:blue", REPLAY: "tab:green"}
+NOISE_FACTOR = 2.0
+"""A difference is "beyond the noise" when its RMS exceeds this many times the RMS difference a
+new noise seed alone gives."""
+
+
+def _axis_label(c: Comparison) -> str:
+    return (
+        "time from the start of automatic flight [s]"
+        if c.axis == "time"
+        else "distance flown since the start of automatic flight [m]"
+    )
+
+
+def _labels(c: Comparison) -> list[str]:
+    return [FLIGHT] + [s.label for s in c.sims]
+
+
+def fig_ground_speed(c: Comparison) -> Any:
+    """Figure 4.16: ground speed vs course, flight and simulation, with the fitted curve."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    s = samples(c.flight, t_start_s=c.flight_start_s)
+    ax.plot(np.degrees(s.course), s.ground_speed, ".", ms=2.5, color=COLOURS[FLIGHT],
+            label="flight: GPS (estimated)")
+    for side in c.sims:
+        df = side.frame
+        vn, ve = df["gps_vn_mps"].to_numpy(float), df["gps_ve_mps"].to_numpy(float)
+        ax.plot(np.degrees(np.arctan2(ve, vn))[::5], np.hypot(vn, ve)[::5], ".", ms=2.0,
+                color=COLOURS[side.label], alpha=0.6, label=f"{side.label}: GPS (estimated)")
+    if c.wind is not None:
+        chi = np.linspace(-math.pi, math.pi, 361)
+        ax.plot(np.degrees(chi), c.wind.curve(chi), "k-", lw=1.2,
+                label=f"fit to the flight: {c.wind.speed_mps:.1f} m/s from "
+                f"{c.wind.from_deg:.0f} deg ({c.wind.method})")
+    ax.set_xlim(-180, 180)
+    ax.set_xticks(range(-180, 181, 45))
+    ax.set_xlabel(r"course $\chi$ [deg]")
+    ax.set_ylabel(r"ground speed $V_g$ [m/s]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def fig_ground_track(c: Comparison) -> Any:
+    """Figure 4.17: the mission and the ground tracks."""
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    if c.scenario is not None:
+        from guidance.path import PathManager
+
+        mission, schedule = c.scenario.mission()
+        pm = PathManager(mission, schedule)
+        for mi in range(1 + len(schedule)):
+            pts = np.array(pm.reference_points(mi))
+            if pts.size:
+                ax.plot(pts[:, 1], pts[:, 0], "k:", lw=1.0,
+                        label="mission (setpoint)" if mi == 0 else None)
+    for name in _labels(c):
+        a = c.aligned[name]
+        ax.plot(a["gps_east_m"], a["gps_north_m"], "-", lw=1.0, color=COLOURS[name],
+                label=f"{name}: GPS (estimated)")
+    ax.set_xlabel("East [m]")
+    ax.set_ylabel("North [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def _series(c: Comparison, rows: list[tuple[str, str, float]], height: float = 5.5) -> Any:
+    """Stacked panels: (column, y label, factor) per panel, every log in each."""
+    fig, axes = plt.subplots(len(rows), 1, figsize=(9, height), sharex=True, squeeze=False)
+    for ax, (col, ylabel, factor) in zip(axes[:, 0], rows, strict=True):
+        for name in _labels(c):
+            v = c.aligned[name][col]
+            if np.isfinite(v).any():
+                ax.plot(c.grid, v * factor, "-", lw=0.9, color=COLOURS[name],
+                        label=f"{name} (estimated)")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    axes[-1, 0].set_xlabel(_axis_label(c))
+    fig.tight_layout()
+    return fig
+
+
+def fig_roll(c: Comparison) -> Any:
+    """Figures 4.19 / 4.23: phi_ref (setpoint), phi (estimated) and, for the simulation, the
+    true roll (ground truth)."""
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for name in _labels(c):
+        a = c.aligned[name]
+        col = COLOURS[name]
+        ax.plot(c.grid, a["phi_ref_rad"] * DEG_PER_RAD, "--", lw=0.9, color=col,
+                label=rf"{name}: $\phi_{{ref}}$ (setpoint)")
+        ax.plot(c.grid, a["ahrs_phi_rad"] * DEG_PER_RAD, "-", lw=0.9, color=col,
+                label=rf"{name}: $\phi$ (estimated)")
+        if name != FLIGHT and np.isfinite(a["true_phi_rad"]).any():
+            ax.plot(c.grid, a["true_phi_rad"] * DEG_PER_RAD, ":", lw=0.8, color=col,
+                    label=rf"{name}: $\phi$ (ground truth)")
+    ax.set_ylabel("roll [deg]")
+    ax.set_xlabel(_axis_label(c))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best", ncol=2)
+    fig.tight_layout()
+    return fig
+
+
+def fig_aileron(c: Comparison) -> Any:
+    """Figure 4.20: the aileron command (setpoint) of each log."""
+    fig, ax = plt.subplots(figsize=(9, 3.2))
+    for name in _labels(c):
+        ax.plot(c.grid, c.aligned[name]["delta_a_cmd_rad"] * DEG_PER_RAD, "-", lw=0.8,
+                color=COLOURS[name], label=rf"{name}: $\delta_a$ (setpoint)")
+    ax.set_ylabel(r"$\delta_a$ [deg]")
+    ax.set_xlabel(_axis_label(c))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def fig_phase(c: Comparison) -> Any:
+    """Figure 4.21: the phase portrait (y, chi_E) with the law's sliding manifold."""
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    span = 50.0
+    for name in _labels(c):
+        a = c.aligned[name]
+        ax.plot(a["y_m"], a["chi_e_rad"] * DEG_PER_RAD, "-", lw=0.8, color=COLOURS[name],
+                label=f"{name} (estimated)")
+        if np.isfinite(a["y_m"]).any():
+            span = max(span, float(np.nanmax(np.abs(a["y_m"]))))
+    if c.scenario is not None:
+        from guidance.registry import make_law
+
+        law = make_law(c.scenario.guidance.law, c.scenario.guidance_overrides())
+        ys = np.linspace(-span, span, 401)
+        chi = np.array([law.manifold_chi_e(float(v)) for v in ys])
+        if np.isfinite(chi).any():
+            ax.plot(ys, chi * DEG_PER_RAD, "k--", lw=1.0,
+                    label=f"sliding manifold ({c.scenario.guidance.law})")
+    ax.set_xlabel("cross range y [m]")
+    ax.set_ylabel(r"$\chi_E$ [deg]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def _verdict(c: Comparison, q: str, rms: float) -> str:
+    if c.noise_rms is None or not math.isfinite(c.noise_rms.get(q, math.nan)):
+        return "-"
+    floor = c.noise_rms[q]
+    if not math.isfinite(rms):
+        return "-"
+    return "beyond the noise" if rms > NOISE_FACTOR * floor else "within the noise"
+
+
+def build_report(c: Comparison) -> Report:
+    """The report of a comparison."""
+    r = Report(f"Flight vs simulation: {c.flight_path.name}")
+    side = c.flight.sidecar
+    simulated = c.flight.simulated
+    r.paragraph(
+        ("**The 'flight' log is SIMULATED** (written by the simulator in the flight format). "
+         if simulated else "")
+        + f"Flight log `{c.flight_path}`"
+        + (f" from {side.source.kind} ({side.firmware})" if side is not None else "")
+        + f"; automatic flight from t = {c.flight_start_s:.2f} s. Simulated side: "
+        + ", ".join(f"**{s.label}** ({s.status})" for s in c.sims)
+        + f". Aligned on {c.axis} from the start of automatic flight, grid step "
+        + f"{c.grid[1] - c.grid[0] if c.grid.size > 1 else float('nan'):.3g} {c.axis_unit}, "
+        + f"overlap {c.grid[-1] if c.grid.size else 0.0:.1f} {c.axis_unit}."
+    )
+    r.heading("Wind (Figure 4.16)")
+    if c.wind is not None:
+        w = c.wind
+        r.table(
+            ["method", "speed [m/s]", "from [deg]", "airspeed [m/s]", "course coverage [deg]",
+             "GPS fixes (independent)"],
+            [[w.method, f"{w.speed_mps:.2f} ± {w.speed_std_mps:.2f}",
+              f"{w.from_deg:.1f} ± {w.from_std_deg:.1f}", w.airspeed_mps, w.coverage_deg,
+              f"{w.n_samples} ({w.n_effective:.0f})"]],
+            caption="Steady wind estimated from the flight (± one standard deviation); the "
+            "simulation flies it.",
+        )
+    else:
+        r.paragraph(f"No wind estimate: {c.wind_refused}")
+    r.figure(fig_ground_speed(c), "fig4_16_ground_speed_vs_course",
+             "Ground speed vs course (Figure 4.16 form)")
+    if c.initial is not None:
+        i = c.initial
+        r.heading("Initial conditions flown")
+        r.table(
+            ["north [m]", "east [m]", "altitude [m]", "airspeed [m/s]", "heading [deg]",
+             "bank at start [deg]", "duration [s]"],
+            [[i.north_m, i.east_m, i.altitude_m, i.airspeed_mps, i.heading_deg, i.bank_deg,
+              i.duration_s]],
+            caption="The flight's state at the start of automatic flight, placed into the "
+            "simulation (which starts trimmed, wings level).",
+        )
+    r.heading("Alignment")
+    r.table(
+        ["simulated log", f"roll cross-correlation lag [{c.axis_unit}]", "correlation"],
+        [[lab, lag, corr] for lab, (lag, corr) in c.lags.items()],
+        caption="Lag that best lines up the simulated roll with the flight's (positive: the "
+        "simulation lags); reported, not applied.",
+    )
+    for s in c.sims:
+        d = c.differences[s.label]
+        r.heading(f"Differences: {s.label} minus flight")
+        rows = []
+        for q in QUANTITIES:
+            noise = c.noise_rms.get(q.name, math.nan) if c.noise_rms else math.nan
+            rms = d.overall.rms[q.name]
+            rows.append([q.name, q.unit, d.overall.max_abs[q.name], rms, noise,
+                         _verdict(c, q.name, rms)])
+        r.table(
+            ["quantity", "unit", "max |difference|", "RMS difference",
+             "RMS a new noise seed gives", "verdict"],
+            rows,
+            caption=(f"Over the whole overlap ({d.overall.n} grid points). "
+                     + (f"Noise yardstick: mean over {c.noise_runs} runs of the scenario with "
+                        f"other seeds; beyond the noise = RMS > {NOISE_FACTOR:g} x it."
+                        if c.noise_rms else "No noise runs (--noise-runs 0).")),
+        )
+        seg_rows = []
+        for sg in d.segments:
+            seg_rows.append(
+                [sg.label, f"{sg.start:.1f}-{sg.end:.1f}", sg.n]
+                + [v for q in QUANTITIES for v in (sg.max_abs[q.name], sg.rms[q.name])]
+            )
+        r.table(
+            ["segment", f"span [{c.axis_unit}]", "points"]
+            + [f"{q.name} {k} [{q.unit}]" for q in QUANTITIES for k in ("max", "RMS")],
+            seg_rows,
+            caption="Per segment of the flight's mission (max |difference| and RMS difference).",
+        )
+        ct_rows = []
+        for sg in d.segments:
+            f, o = sg.cross_track[FLIGHT], sg.cross_track[s.label]
+            ct_rows.append([sg.label, f.mean_m, f.rms_m, f.max_abs_m, o.mean_m, o.rms_m,
+                            o.max_abs_m])
+        r.table(
+            ["segment", "flight mean y [m]", "flight RMS y [m]", "flight max |y| [m]",
+             f"{s.label} mean y [m]", f"{s.label} RMS y [m]", f"{s.label} max |y| [m]"],
+            ct_rows,
+            caption="Cross-track statistics of each log per segment.",
+        )
+    r.heading("Figures (Figures 4.17-4.23 forms)")
+    r.figure(fig_ground_track(c), "fig4_17_ground_track", "Mission and ground tracks (Figure 4.17)")
+    r.figure(
+        _series(c, [("y_m", "cross range y [m]", 1.0),
+                    ("chi_e_rad", r"$\chi_E$ [deg]", DEG_PER_RAD)]),
+        "fig4_18_y_chi_e", "Cross range y and intercept course chi_E (Figures 4.18, 4.22)",
+    )
+    r.figure(fig_roll(c), "fig4_19_roll", "phi_ref (setpoint) and phi (Figures 4.19, 4.23)")
+    r.figure(fig_aileron(c), "fig4_20_aileron", "Aileron command delta_a (Figures 4.20, 4.23)")
+    r.figure(fig_phase(c), "fig4_21_phase_portrait",
+             "Phase portrait with the sliding manifold (Figure 4.21)")
+    if any(np.isfinite(c.aligned[n]["sigma"]).any() for n in _labels(c)):
+        r.figure(_series(c, [("sigma", "sliding variable", 1.0)], height=3.0),
+                 "fig4_23_sliding_variable", "Sliding variable (Figure 4.23)")
+    if c.notes:
+        r.heading("Notes")
+        r.bullets(c.notes)
+    return r
+
+
+def summary(c: Comparison) -> dict[str, Any]:
+    """The comparison's figures as a JSON-ready mapping (``compare-flight --json``)."""
+    out: dict[str, Any] = {
+        "flight": str(c.flight_path),
+        "simulated_flight": c.flight.simulated,
+        "auto_start_s": c.flight_start_s,
+        "axis": c.axis,
+        "overlap": float(c.grid[-1]) if c.grid.size else 0.0,
+        "wind": c.wind.as_dict() if c.wind is not None else {"refused": c.wind_refused},
+        "lags": {k: {"lag": v[0], "correlation": v[1]} for k, v in c.lags.items()},
+        "noise_rms": c.noise_rms,
+        "notes": c.notes,
+        "sims": {},
+    }
+    for s in c.sims:
+        d = c.differences[s.label]
+        out["sims"][s.label] = {
+            "status": s.status,
+            "overall": {"max_abs": dict(d.overall.max_abs), "rms": dict(d.overall.rms)},
+            "segments": [
+                {"label": sg.label, "start": sg.start, "end": sg.end, "n": sg.n,
+                 "max_abs": dict(sg.max_abs), "rms": dict(sg.rms)}
+                for sg in d.segments
+            ],
+        }
+    return out
+
+
+def write_report(c: Comparison, out_dir: Path) -> tuple[Path, Path]:
+    """Write ``report.md``, ``figures/`` and ``report.html`` into ``out_dir``."""
+    return build_report(c).write(Path(out_dir))
