@@ -23,6 +23,7 @@ import numpy as np
 import pandas as pd
 
 from yak54sim.flight import align
+from yak54sim.flight import format as fmt
 from yak54sim.flight.differences import COLUMNS as DIFF_COLUMNS
 from yak54sim.flight.differences import QUANTITIES, Differences, compare_aligned
 from yak54sim.flight.reader import FlightLog, FlightLogError, auto_start_s, read_flight_log
@@ -48,6 +49,7 @@ PLOT_COLUMNS = (
     "gps_east_m",
     "gps_vn_mps",
     "gps_ve_mps",
+    "gps_course_rad",
     "true_phi_rad",
     "true_y_m",
     "sigma",
@@ -101,6 +103,8 @@ class Comparison:
     """quantity -> mean RMS difference between the closed-loop run and the same scenario flown
     with another noise seed (``noise_runs`` of them); None when not computed."""
     noise_runs: int
+    sim_winds: dict[str, WindEstimate | str] = field(default_factory=dict)
+    """label -> the wind fitted to that simulated log by the same method (or why not)."""
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -125,6 +129,32 @@ def _with_path_columns(
     for c in pc.columns:
         out[c] = pc[c].to_numpy()
     return out, True
+
+
+def as_flight_log(frame: pd.DataFrame, label: str) -> FlightLog:
+    """A simulated log held in memory as a :class:`FlightLog` (automatic throughout)."""
+    df = frame.copy()
+    for name in fmt.NAMES:
+        if name not in df:
+            df[name] = np.nan
+    if not np.isfinite(df["auto_engaged"].to_numpy(float)).any():
+        df["auto_engaged"] = 1.0
+    if not np.isfinite(df["gps_ground_speed_mps"].to_numpy(float)).any():
+        df["gps_ground_speed_mps"] = np.hypot(df["gps_vn_mps"], df["gps_ve_mps"])
+    return FlightLog(frame=df, path=Path(label), sidecar=None, simulated=True)
+
+
+def wind_difference(a: WindEstimate, b: WindEstimate) -> tuple[float, float]:
+    """(|w_b - w_a| in m/s, Mahalanobis distance of the difference with the two fits'
+    covariances added): beyond 2.45 (the 95 % point of chi-square with 2 degrees of freedom,
+    sqrt(5.99)) the two winds differ by more than their fits' uncertainty explains."""
+    d = np.array([b.wind_n_mps - a.wind_n_mps, b.wind_e_mps - a.wind_e_mps])
+    cov = np.array(a.covariance_ne) + np.array(b.covariance_ne)
+    try:
+        m = math.sqrt(float(d @ np.linalg.solve(cov, d)))
+    except np.linalg.LinAlgError:
+        m = math.nan
+    return float(np.hypot(*d)), m
 
 
 def _template(
@@ -256,6 +286,15 @@ def compare_flight(
         s.label: align.xcorr_lag_s(aligned[FLIGHT][LAG_COLUMN], aligned[s.label][LAG_COLUMN], step)
         for s in sims
     }
+    sim_winds: dict[str, WindEstimate | str] = {}
+    method = wind.method if wind is not None else wind_method
+    for side in sims:
+        try:
+            sim_winds[side.label] = estimate_wind(
+                as_flight_log(side.frame, side.label), method=method  # type: ignore[arg-type]
+            )
+        except WindRefused as exc:
+            sim_winds[side.label] = str(exc)
     noise = None
     if noise_runs > 0:
         if scenario is None:
@@ -283,6 +322,7 @@ def compare_flight(
         initial=ic,
         noise_rms=noise,
         noise_runs=noise_runs if noise is not None else 0,
+        sim_winds=sim_winds,
         notes=notes,
     )
 

@@ -3,7 +3,8 @@
 Quantities (thesis section 4.4: y and chi_E, Figures 4.18-4.19 and 4.22; phi_ref, phi and
 delta_a, Figures 4.19-4.20 and 4.23): ``y_m``, ``chi_e_rad`` (the difference wrapped to
 [-pi, pi)), ``ahrs_phi_rad`` (the roll each flight computer measured), ``phi_ref_rad``,
-``delta_a_cmd_rad``. For each: the maximum |difference| and the RMS difference over the grid
+``delta_a_cmd_rad``, and the GPS ground speed ``gps_ground_speed_mps`` (Figure 4.16: the
+quantity a wrong wind shows in first). For each: the maximum |difference| and the RMS difference over the grid
 points where both logs have a value; angles reported in degrees (the report's boundary). A
 segment is a run of grid points with the same (mission, leg) in the reference log; each
 segment also gets each log's cross-track statistics (mean, RMS, max |y|).
@@ -38,6 +39,7 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("phi", "ahrs_phi_rad", "deg", DEG_PER_RAD),
     Quantity("phi_ref", "phi_ref_rad", "deg", DEG_PER_RAD),
     Quantity("delta_a", "delta_a_cmd_rad", "deg", DEG_PER_RAD),
+    Quantity("V_g", "gps_ground_speed_mps", "m/s", 1.0),
 )
 COLUMNS: tuple[str, ...] = tuple(q.column for q in QUANTITIES)
 

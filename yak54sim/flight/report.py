@@ -20,11 +20,20 @@ import numpy as np  # noqa: E402
 
 from analysis.report import Report  # noqa: E402
 from core.constants import DEG_PER_RAD  # noqa: E402
-from yak54sim.flight.compare import CLOSED, FLIGHT, GIVEN, REPLAY, Comparison  # noqa: E402
+from yak54sim.flight.compare import (  # noqa: E402
+    CLOSED,
+    FLIGHT,
+    GIVEN,
+    REPLAY,
+    Comparison,
+    wind_difference,
+)
 from yak54sim.flight.differences import QUANTITIES  # noqa: E402
 from yak54sim.flight.wind import samples  # noqa: E402
 
 COLOURS = {FLIGHT: "tab:red", CLOSED: "tab:blue", GIVEN: "tab:blue", REPLAY: "tab:green"}
+WIND_MAHALANOBIS_95 = math.sqrt(5.991)
+"""95 % point of the Mahalanobis distance for two components (chi-square, 2 dof)."""
 NOISE_FACTOR = 2.0
 """A difference is "beyond the noise" when its RMS exceeds this many times the RMS difference a
 new noise seed alone gives."""
@@ -213,6 +222,26 @@ def build_report(c: Comparison) -> Report:
         )
     else:
         r.paragraph(f"No wind estimate: {c.wind_refused}")
+    wrows = []
+    for lab, est in c.sim_winds.items():
+        if isinstance(est, str) or c.wind is None:
+            wrows.append([lab, "-", "-", "-", "-", "-", est if isinstance(est, str) else "-"])
+            continue
+        dw, m = wind_difference(c.wind, est)
+        wrows.append(
+            [lab, est.method, f"{est.speed_mps:.2f} ± {est.speed_std_mps:.2f}",
+             f"{est.from_deg:.1f} ± {est.from_std_deg:.1f}", dw, m,
+             "beyond the fits' uncertainty" if m > WIND_MAHALANOBIS_95 else "within it"]
+        )
+    if wrows:
+        r.table(
+            ["simulated log", "method", "speed [m/s]", "from [deg]",
+             "|w_sim - w_flight| [m/s]", "Mahalanobis distance", "verdict"],
+            wrows,
+            caption="The same fit on each simulated log: a simulated wind that differs from the "
+            f"flight's shows here first (beyond = distance > {WIND_MAHALANOBIS_95:.2f}, the 95 % "
+            "point for two components).",
+        )
     r.figure(fig_ground_speed(c), "fig4_16_ground_speed_vs_course",
              "Ground speed vs course (Figure 4.16 form)")
     if c.initial is not None:
@@ -305,6 +334,13 @@ def summary(c: Comparison) -> dict[str, Any]:
         "wind": c.wind.as_dict() if c.wind is not None else {"refused": c.wind_refused},
         "lags": {k: {"lag": v[0], "correlation": v[1]} for k, v in c.lags.items()},
         "noise_rms": c.noise_rms,
+        "sim_winds": {
+            k: (v if isinstance(v, str) else v.as_dict()
+                | dict(zip(("difference_mps", "mahalanobis"), wind_difference(c.wind, v),
+                           strict=True)))
+            for k, v in c.sim_winds.items()
+            if c.wind is not None
+        },
         "notes": c.notes,
         "sims": {},
     }
