@@ -1,0 +1,198 @@
+"""compare-flight: zero difference for the same scenario and seed, noise-sized differences for
+another seed, a reported difference for a 3 m/s wind error, alignment and segments, the
+scenario built from a flight, the report in headless Chromium."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from yak54sim.exit_codes import BAD_INPUT, OK
+from yak54sim.flight import align
+from yak54sim.flight.cli.compare_flight import main as compare_main
+from yak54sim.flight.compare import GIVEN, CompareError, compare_flight, wind_difference
+from yak54sim.flight.report import NOISE_FACTOR, WIND_MAHALANOBIS_95
+from yak54sim.run import main as run_main
+
+pytest.importorskip("scipy")
+
+ROOT = Path(__file__).resolve().parents[1]
+LOITER = ROOT / "scenarios" / "loiter.yaml"
+DURATION = "150"
+
+
+def _folder(base: Path, name: str, *extra: str) -> Path:
+    out = base / name
+    code = run_main(
+        [str(LOITER), "--out", str(out), "--no-plots", "--quiet", "--set",
+         f"duration_s={DURATION}", *extra]
+    )
+    assert code == OK
+    return out
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Run folders of the loiter: seed 1 twice, seed 2, seed 1 with a 3 m/s stronger wind."""
+    base = tmp_path_factory.mktemp("runs")
+    return {
+        "a": _folder(base, "a", "--seed", "1"),
+        "a_again": _folder(base, "a_again", "--seed", "1"),
+        "seed2": _folder(base, "seed2", "--seed", "2"),
+        "wind": _folder(base, "wind", "--seed", "1", "--set", "wind.speed_mps=7"),
+    }
+
+
+def test_same_scenario_and_seed_gives_zero(runs):
+    cmp = compare_flight(runs["a"] / "run.csv", sim_path=runs["a_again"] / "run.csv")
+    d = cmp.differences[GIVEN]
+    assert d.overall.n == 150 * 50
+    for q, v in d.overall.max_abs.items():
+        assert v == 0.0, q
+    for seg in d.segments:
+        assert all(v == 0.0 for v in seg.max_abs.values())
+    assert cmp.lags[GIVEN][0] == 0.0 and cmp.lags[GIVEN][1] == pytest.approx(1.0)
+    assert wind_difference(cmp.wind, cmp.sim_winds[GIVEN]) == (0.0, 0.0)
+
+
+@pytest.fixture(scope="module")
+def seed_cmp(runs):
+    return compare_flight(runs["a"] / "run.csv", sim_path=runs["seed2"] / "run.csv", noise_runs=3)
+
+
+def test_other_seed_gives_noise_sized_differences(seed_cmp):
+    """Another noise seed: non-zero differences, each within NOISE_FACTOR of what three more
+    seeds of the same scenario give (the report's yardstick), and winds that agree."""
+    d = seed_cmp.differences[GIVEN].overall
+    for q in ("y", "chi_E", "phi", "phi_ref", "delta_a", "V_g"):
+        assert d.rms[q] > 0.0
+        ratio = d.rms[q] / seed_cmp.noise_rms[q]
+        assert 1.0 / NOISE_FACTOR < ratio < NOISE_FACTOR, (q, ratio)
+    dw, m = wind_difference(seed_cmp.wind, seed_cmp.sim_winds[GIVEN])
+    assert m < WIND_MAHALANOBIS_95
+    # the segments cover the overlap and name the circuit's legs
+    segs = seed_cmp.differences[GIVEN].segments
+    assert sum(s.n for s in segs) == d.n
+    assert {s.label for s in segs} >= {"mission 0 leg 0 (line)", "mission 0 leg 1 (arc)"}
+
+
+def test_wind_error_is_visible_and_reported(runs, tmp_path, capsys):
+    """A 3 m/s wind error: the wind fitted to the simulated log differs from the flight's by
+    about 3 m/s, far beyond the fits' uncertainty, and the report says so."""
+    out = tmp_path / "report"
+    code = compare_main(
+        [str(runs["a"] / "run.csv"), "--sim", str(runs["wind"] / "run.csv"), "--out", str(out),
+         "--json", "--noise-runs", "2"]
+    )
+    assert code == OK
+    res = json.loads(capsys.readouterr().out)
+    w = res["sim_winds"][GIVEN]
+    assert w["difference_mps"] == pytest.approx(3.0, abs=0.5)
+    assert w["mahalanobis"] > 2.0 * WIND_MAHALANOBIS_95
+    md = (out / "report.md").read_text()
+    assert "beyond the fits' uncertainty" in md
+    # and the ground speed differs by more than another seed explains
+    assert res["sims"][GIVEN]["overall"]["rms"]["V_g"] > 1.5 * res["noise_rms"]["V_g"]
+
+
+def test_distance_alignment_and_lag(runs):
+    cmp = compare_flight(runs["a"] / "run.csv", sim_path=runs["seed2"] / "run.csv", axis="distance")
+    assert cmp.axis_unit == "m"
+    assert cmp.grid[-1] > 150 * 30.0  # metres flown
+    assert cmp.differences[GIVEN].overall.max_abs["y"] < 15.0
+
+
+def test_xcorr_lag_recovers_a_shift():
+    t = np.arange(0, 60, 0.02)
+    a = np.sin(0.7 * t) + 0.3 * np.sin(2.3 * t)
+    b = np.interp(t - 0.84, t, a)
+    lag, r = align.xcorr_lag_s(a, b, 0.02)
+    assert lag == pytest.approx(0.84, abs=0.021) and r > 0.99
+
+
+def test_resample_never_crosses_a_gap():
+    import pandas as pd
+
+    t = np.r_[np.arange(0, 10, 0.1), np.arange(20, 30, 0.1)]
+    frame = pd.DataFrame({"t_s": t, "y_m": t.copy()})
+    tr = align.make_track(frame, 0.0, [(0, 100), (100, 200)])
+    grid = np.arange(0, 30, 0.5)
+    y = align.resample(tr, grid, ["y_m"])["y_m"]
+    inside_gap = (grid > 9.9) & (grid < 20.0)
+    assert np.isnan(y[inside_gap]).all()
+    np.testing.assert_allclose(y[~inside_gap & (grid <= 29.9)], grid[~inside_gap & (grid <= 29.9)])
+
+
+@pytest.fixture(scope="module")
+def flight_folder(tmp_path_factory, runs):
+    """A simulated flight in the flight format (no truth columns), wind unknown to the tool."""
+    from sim.scenario import load_scenario, perturb
+    from yak54sim.flight import format as fmt
+    from yak54sim.flight.simlog import flight_frame, flight_sidecar
+
+    base = tmp_path_factory.mktemp("flight")
+    s = perturb(load_scenario(LOITER), {"wind.speed_mps": 5.5, "wind.from_deg": 250.0,
+                                         "duration_s": 150.0})
+    from sim.loop import run
+
+    res = run(s, seed=11)
+    fmt.write_flight_csv(flight_frame(res.log), base / "flight.csv", flight_sidecar(s, 11))
+    return base
+
+
+def test_scenario_built_from_the_flight(flight_folder, tmp_path, capsys):
+    """No simulated log: the loiter flown from the flight's initial conditions with the
+    estimated wind; report.html loads in headless Chromium with every figure."""
+    out = tmp_path / "cmp"
+    code = compare_main(
+        [str(flight_folder / "flight.csv"), "--scenario", str(LOITER), "--out", str(out),
+         "--json", "--seed", "5"]
+    )
+    res = json.loads(capsys.readouterr().out)
+    assert code == OK, res
+    assert res["simulated_flight"] is True
+    assert res["wind"]["speed_mps"] == pytest.approx(5.5, abs=0.6)
+    closed = res["sims"]["sim closed loop"]["overall"]
+    assert closed["max_abs"]["y"] < 15.0 and closed["rms"]["chi_E"] < 5.0
+    md = (out / "report.md").read_text()
+    assert "**The 'flight' log is SIMULATED**" in md
+    assert "(estimated)" in md or "estimated" in (out / "report.html").read_text()
+    from html_check import chromium_available, open_report
+
+    if not chromium_available():
+        pytest.skip("Debian chromium / chromium-driver not installed (.ci/run installs them)")
+    page = open_report(out / "report.html")
+    assert page.images >= 6 and page.images_loaded == page.images
+    assert page.console_errors == []
+    assert page.title.startswith("Flight vs simulation")
+
+
+def test_bad_comparisons(flight_folder, tmp_path, capsys):
+    flight = flight_folder / "flight.csv"
+    with pytest.raises(CompareError, match="no simulated log and no scenario"):
+        compare_flight(flight)
+    assert compare_main([str(flight), "--out", str(tmp_path / "x")]) == BAD_INPUT
+    assert "give --sim RUN.csv or --scenario S.yaml" in capsys.readouterr().err
+    assert compare_main([str(flight), "--scenario", str(tmp_path / "nope.yaml")]) == BAD_INPUT
+    assert "no such scenario file" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
+def test_initial_state_taken_from_the_flight(flight_folder):
+    from sim.scenario import load_scenario
+    from yak54sim.flight.reader import read_flight_log
+    from yak54sim.flight.replay import scenario_from_flight
+    from yak54sim.flight.wind import estimate_wind
+
+    log = read_flight_log(flight_folder / "flight.csv")
+    wind = estimate_wind(log)
+    s, ic, notes = scenario_from_flight(log, load_scenario(LOITER), wind, seed=3)
+    assert s.seed == 3 and s.duration_s == pytest.approx(150.0 - 0.02)
+    assert s.initial.north_m == pytest.approx(-150.0, abs=3.0)  # the loiter's start, via GPS
+    assert s.initial.course_deg == pytest.approx(0.0, abs=3.0)
+    assert s.wind.speed_mps == pytest.approx(wind.speed_mps)
+    assert math.isfinite(ic.bank_deg)
