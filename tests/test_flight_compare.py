@@ -196,3 +196,39 @@ def test_initial_state_taken_from_the_flight(flight_folder):
     assert s.initial.course_deg == pytest.approx(0.0, abs=3.0)
     assert s.wind.speed_mps == pytest.approx(wind.speed_mps)
     assert math.isfinite(ic.bank_deg)
+
+
+def test_open_loop_replay_reproduces_a_simulated_log(tmp_path):
+    """The logged commands of a simulated log, replayed open loop through the same plant with
+    the same scenario and seed, reproduce its true states to the CSV's 10 significant digits;
+    the replay's commands are the logged ones."""
+    from sim.loop import run
+    from sim.scenario import load_scenario, perturb
+    from yak54sim.flight import format as fmt
+    from yak54sim.flight.reader import read_flight_log
+    from yak54sim.flight.replay import LoggedCommands, replay_open_loop, replay_supported
+    from yak54sim.flight.simlog import flight_frame, flight_sidecar
+
+    assert replay_supported()
+    s = perturb(load_scenario(LOITER), {"duration_s": 60.0})
+    ref = run(s, seed=3)
+    fmt.write_flight_csv(flight_frame(ref.log), tmp_path / "f.csv", flight_sidecar(s, 3))
+    log = read_flight_log(tmp_path / "f.csv")
+    cmds = LoggedCommands(log, 0.0, 50, 3000)
+    assert cmds.held_steps == 0 and cmds.surface_commands(10) == pytest.approx(
+        tuple(ref.log.loc[10, c] for c in ("delta_a_cmd_rad", "delta_e_cmd_rad",
+                                            "delta_r_cmd_rad", "throttle_cmd")), rel=1e-9
+    )
+    rep = replay_open_loop(s, log, 0.0, seed=3)
+    assert rep.status == "completed"
+    for col, tol in (("true_north_m", 1e-4), ("true_east_m", 1e-4), ("true_alt_m", 1e-4),
+                     ("true_phi_rad", 1e-7), ("true_psi_rad", 1e-6), ("true_airspeed_mps", 1e-6)):
+        assert np.max(np.abs(rep.log[col] - ref.log[col])) < tol, col
+
+
+def test_compare_flight_runs_the_replay(flight_folder):
+    cmp = compare_flight(flight_folder / "flight.csv", scenario_path=LOITER, seed=11)
+    labels = [s.label for s in cmp.sims]
+    assert labels == ["sim closed loop", "sim open-loop replay"]
+    assert all(s.status == "completed" for s in cmp.sims)
+    assert cmp.differences["sim open-loop replay"].overall.n > 0

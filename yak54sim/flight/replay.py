@@ -205,7 +205,8 @@ class LoggedCommands:
         """(delta_a_rad, delta_e_rad, delta_r_rad, throttle) for loop step ``k``."""
         return self._rows[min(k, len(self._rows) - 1)]
 
-    command = __call__
+    surface_commands = __call__
+    """The name ``sim.loop.CommandSource`` calls."""
 
 
 def replay_supported() -> bool:
