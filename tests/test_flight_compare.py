@@ -28,8 +28,16 @@ DURATION = "150"
 def _folder(base: Path, name: str, *extra: str) -> Path:
     out = base / name
     code = run_main(
-        [str(LOITER), "--out", str(out), "--no-plots", "--quiet", "--set",
-         f"duration_s={DURATION}", *extra]
+        [
+            str(LOITER),
+            "--out",
+            str(out),
+            "--no-plots",
+            "--quiet",
+            "--set",
+            f"duration_s={DURATION}",
+            *extra,
+        ]
     )
     assert code == OK
     return out
@@ -85,8 +93,16 @@ def test_wind_error_is_visible_and_reported(runs, tmp_path, capsys):
     about 3 m/s, far beyond the fits' uncertainty, and the report says so."""
     out = tmp_path / "report"
     code = compare_main(
-        [str(runs["a"] / "run.csv"), "--sim", str(runs["wind"] / "run.csv"), "--out", str(out),
-         "--json", "--noise-runs", "2"]
+        [
+            str(runs["a"] / "run.csv"),
+            "--sim",
+            str(runs["wind"] / "run.csv"),
+            "--out",
+            str(out),
+            "--json",
+            "--noise-runs",
+            "2",
+        ]
     )
     assert code == OK
     res = json.loads(capsys.readouterr().out)
@@ -135,8 +151,9 @@ def flight_folder(tmp_path_factory, runs):
     from yak54sim.flight.simlog import flight_frame, flight_sidecar
 
     base = tmp_path_factory.mktemp("flight")
-    s = perturb(load_scenario(LOITER), {"wind.speed_mps": 5.5, "wind.from_deg": 250.0,
-                                         "duration_s": 150.0})
+    s = perturb(
+        load_scenario(LOITER), {"wind.speed_mps": 5.5, "wind.from_deg": 250.0, "duration_s": 150.0}
+    )
     from sim.loop import run
 
     res = run(s, seed=11)
@@ -149,8 +166,16 @@ def test_scenario_built_from_the_flight(flight_folder, tmp_path, capsys):
     estimated wind; report.html loads in headless Chromium with every figure."""
     out = tmp_path / "cmp"
     code = compare_main(
-        [str(flight_folder / "flight.csv"), "--scenario", str(LOITER), "--out", str(out),
-         "--json", "--seed", "5"]
+        [
+            str(flight_folder / "flight.csv"),
+            "--scenario",
+            str(LOITER),
+            "--out",
+            str(out),
+            "--json",
+            "--seed",
+            "5",
+        ]
     )
     res = json.loads(capsys.readouterr().out)
     assert code == OK, res
@@ -216,13 +241,22 @@ def test_open_loop_replay_reproduces_a_simulated_log(tmp_path):
     log = read_flight_log(tmp_path / "f.csv")
     cmds = LoggedCommands(log, 0.0, 50, 3000)
     assert cmds.held_steps == 0 and cmds.surface_commands(10) == pytest.approx(
-        tuple(ref.log.loc[10, c] for c in ("delta_a_cmd_rad", "delta_e_cmd_rad",
-                                            "delta_r_cmd_rad", "throttle_cmd")), rel=1e-9
+        tuple(
+            ref.log.loc[10, c]
+            for c in ("delta_a_cmd_rad", "delta_e_cmd_rad", "delta_r_cmd_rad", "throttle_cmd")
+        ),
+        rel=1e-9,
     )
     rep = replay_open_loop(s, log, 0.0, seed=3)
     assert rep.status == "completed"
-    for col, tol in (("true_north_m", 1e-4), ("true_east_m", 1e-4), ("true_alt_m", 1e-4),
-                     ("true_phi_rad", 1e-7), ("true_psi_rad", 1e-6), ("true_airspeed_mps", 1e-6)):
+    for col, tol in (
+        ("true_north_m", 1e-4),
+        ("true_east_m", 1e-4),
+        ("true_alt_m", 1e-4),
+        ("true_phi_rad", 1e-7),
+        ("true_psi_rad", 1e-6),
+        ("true_airspeed_mps", 1e-6),
+    ):
         assert np.max(np.abs(rep.log[col] - ref.log[col])) < tol, col
 
 

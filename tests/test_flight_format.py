@@ -146,18 +146,41 @@ def _text(df: pd.DataFrame) -> pd.DataFrame:
 
 # Each bad-input case of issue 12 item 1: (id, how the log is broken, words of the message).
 BAD = [
-    ("missing-column", lambda df: df.drop(columns=["ahrs_phi_rad", "throttle_cmd"]),
-     "missing required columns ahrs_phi_rad, throttle_cmd"),
-    ("time-repeats", _repeat_time, "t_s must strictly increase; it steps back or repeats at row 101"),
-    ("time-steps-back", _back_time, "t_s must strictly increase; it steps back or repeats at row 201"),
-    ("roll-in-degrees", lambda df: _deg(df, "ahrs_phi_rad"),
-     "column ahrs_phi_rad reaches |17.19|, beyond 3.15 rad: it looks like deg"),
-    ("yaw-in-degrees", lambda df: _deg(df, "ahrs_psi_rad"),
-     "column ahrs_psi_rad reaches |179.9|, beyond 6.38 rad: it looks like deg"),
-    ("rate-in-deg-per-s", lambda df: df.assign(ahrs_r_radps=np.full(len(df), 40.0)),
-     "column ahrs_r_radps reaches |40|, beyond 35 rad/s: it looks like deg/s"),
-    ("aileron-in-degrees", lambda df: df.assign(delta_a_cmd_rad=np.full(len(df), 5.0)),
-     "column delta_a_cmd_rad reaches |5|, beyond 1.57 rad: it looks like deg"),
+    (
+        "missing-column",
+        lambda df: df.drop(columns=["ahrs_phi_rad", "throttle_cmd"]),
+        "missing required columns ahrs_phi_rad, throttle_cmd",
+    ),
+    (
+        "time-repeats",
+        _repeat_time,
+        "t_s must strictly increase; it steps back or repeats at row 101",
+    ),
+    (
+        "time-steps-back",
+        _back_time,
+        "t_s must strictly increase; it steps back or repeats at row 201",
+    ),
+    (
+        "roll-in-degrees",
+        lambda df: _deg(df, "ahrs_phi_rad"),
+        "column ahrs_phi_rad reaches |17.19|, beyond 3.15 rad: it looks like deg",
+    ),
+    (
+        "yaw-in-degrees",
+        lambda df: _deg(df, "ahrs_psi_rad"),
+        "column ahrs_psi_rad reaches |179.9|, beyond 6.38 rad: it looks like deg",
+    ),
+    (
+        "rate-in-deg-per-s",
+        lambda df: df.assign(ahrs_r_radps=np.full(len(df), 40.0)),
+        "column ahrs_r_radps reaches |40|, beyond 35 rad/s: it looks like deg/s",
+    ),
+    (
+        "aileron-in-degrees",
+        lambda df: df.assign(delta_a_cmd_rad=np.full(len(df), 5.0)),
+        "column delta_a_cmd_rad reaches |5|, beyond 1.57 rad: it looks like deg",
+    ),
     ("text-in-number", _text, "column ahrs_phi_rad holds text where a number is expected (row 6"),
     ("one-row", lambda df: df.iloc[:1], "1 data row(s); a log needs at least two"),
 ]

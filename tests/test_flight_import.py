@@ -76,8 +76,12 @@ def test_attitude_known_rotations():
     # psi = 120, theta = -15, phi = 40 deg: q = qz(psi) qy(theta) qx(phi)
     psi, th, ph = h(120.0), h(-15.0), h(40.0)
     cz, sz, cy, sy, cx, sx = (
-        math.cos(psi / 2), math.sin(psi / 2), math.cos(th / 2), math.sin(th / 2),
-        math.cos(ph / 2), math.sin(ph / 2),
+        math.cos(psi / 2),
+        math.sin(psi / 2),
+        math.cos(th / 2),
+        math.sin(th / 2),
+        math.cos(ph / 2),
+        math.sin(ph / 2),
     )
     q = (
         cz * cy * cx + sz * sy * sx,
@@ -107,7 +111,9 @@ def test_px4_mapping_units_and_frames(px4, ulog):
     np.testing.assert_allclose(dt, 0.02, atol=1e-9)
     att = _topic(ulog, "vehicle_attitude").data
     assert px4.sidecar.time_offset_s == pytest.approx(att["timestamp"][0] * 1e-6)
-    assert f["t_s"].iloc[-1] == pytest.approx((att["timestamp"][-1] - att["timestamp"][0]) * 1e-6, abs=0.02)
+    assert f["t_s"].iloc[-1] == pytest.approx(
+        (att["timestamp"][-1] - att["timestamp"][0]) * 1e-6, abs=0.02
+    )
     # GPS: 1e-7 deg and mm in this PX4 version -> metres from the first fix
     g = _topic(ulog, "vehicle_gps_position").data
     o = px4.sidecar.origin
@@ -171,7 +177,9 @@ def test_ardupilot_mapping_units_and_frames(ardu):
     assert np.nanmedian(f["gps_east_m"]) == pytest.approx(-5.92, abs=0.1)
     assert np.nanmedian(f["gps_alt_m"]) == pytest.approx(3.22, abs=0.1)
     # AETR: Rudd -1971 of 4500 (yaw left) -> rudder trailing edge left positive
-    assert np.nanmedian(f["delta_r_cmd_rad"]) == pytest.approx(1971 / 4500 * math.radians(30), rel=0.01)
+    assert np.nanmedian(f["delta_r_cmd_rad"]) == pytest.approx(
+        1971 / 4500 * math.radians(30), rel=0.01
+    )
     assert "no ARSP messages: no airspeed" in ardu.notes
     assert "no flight phase: the land detector says landed throughout (1.0 s)" in ardu.notes
 
@@ -256,14 +264,24 @@ def test_px4_newer_topics(ulog):
             "fix_type": g["fix_type"],
         },
     )
-    torque = _topic_like("vehicle_torque_setpoint", ac, {f"xyz[{i}]": ac[f"control[{i}]"] for i in range(3)})
+    torque = _topic_like(
+        "vehicle_torque_setpoint", ac, {f"xyz[{i}]": ac[f"control[{i}]"] for i in range(3)}
+    )
     thrust = _topic_like("vehicle_thrust_setpoint", ac, {"xyz[0]": ac["control[3]"]})
-    v = _variant(ulog, drop=("vehicle_gps_position", "actuator_controls_0"), add=(gps, torque, thrust))
+    v = _variant(
+        ulog, drop=("vehicle_gps_position", "actuator_controls_0"), add=(gps, torque, thrust)
+    )
     new = import_ulog(ULG, ulog=v)
     old = import_log(ULG)
     assert new.found["gps"] == "sensor_gps" and new.found["commands"] == "vehicle_torque_setpoint"
-    for col in ("gps_north_m", "gps_east_m", "gps_alt_m", "delta_a_cmd_rad", "delta_e_cmd_rad",
-                "throttle_cmd"):
+    for col in (
+        "gps_north_m",
+        "gps_east_m",
+        "gps_alt_m",
+        "delta_a_cmd_rad",
+        "delta_e_cmd_rad",
+        "throttle_cmd",
+    ):
         np.testing.assert_allclose(new.frame[col], old.frame[col], atol=1e-6, equal_nan=True)
 
 
@@ -280,16 +298,20 @@ def test_px4_actuator_servos_with_effectiveness(ulog):
         {"control[0]": -roll, "control[1]": roll, "control[2]": pitch, "control[3]": pitch * 0.0},
     )
     params = {
-        "CA_SV_CS0_TRQ_R": -0.5, "CA_SV_CS1_TRQ_R": 0.5, "CA_SV_CS2_TRQ_P": 1.0,
+        "CA_SV_CS0_TRQ_R": -0.5,
+        "CA_SV_CS1_TRQ_R": 0.5,
+        "CA_SV_CS2_TRQ_P": 1.0,
     }
     v = _variant(ulog, drop=("actuator_controls_0",), add=(servos,), params=params)
     new = import_ulog(ULG, ulog=v)
     old = import_log(ULG)
     assert new.found["commands"].startswith("actuator_servos")
-    np.testing.assert_allclose(new.frame["delta_a_cmd_rad"], old.frame["delta_a_cmd_rad"], atol=1e-6,
-                               equal_nan=True)
-    np.testing.assert_allclose(new.frame["delta_e_cmd_rad"], old.frame["delta_e_cmd_rad"], atol=1e-6,
-                               equal_nan=True)
+    np.testing.assert_allclose(
+        new.frame["delta_a_cmd_rad"], old.frame["delta_a_cmd_rad"], atol=1e-6, equal_nan=True
+    )
+    np.testing.assert_allclose(
+        new.frame["delta_e_cmd_rad"], old.frame["delta_e_cmd_rad"], atol=1e-6, equal_nan=True
+    )
 
 
 def test_px4_older_rates_and_missing_topics(ulog):
@@ -314,10 +336,15 @@ def test_px4_older_rates_and_missing_topics(ulog):
     i = np.searchsorted(t_att * 1e-6, t_att[0] * 1e-6 + 1.0, side="right") - 1
     assert res.frame["ahrs_r_radps"].iloc[50] == pytest.approx(rates["yawspeed"][i], rel=1e-9)
     assert res.missing_required() == [
-        "delta_a_cmd_rad", "delta_e_cmd_rad", "delta_r_cmd_rad", "throttle_cmd"
+        "delta_a_cmd_rad",
+        "delta_e_cmd_rad",
+        "delta_r_cmd_rad",
+        "throttle_cmd",
     ]
     assert any("no surface commands" in n for n in res.notes)
     g = _topic(ulog, "vehicle_gps_position")
-    nofix = SimpleNamespace(name=g.name, multi_id=0, data={**g.data, "fix_type": g.data["fix_type"] * 0})
+    nofix = SimpleNamespace(
+        name=g.name, multi_id=0, data={**g.data, "fix_type": g.data["fix_type"] * 0}
+    )
     with pytest.raises(LogImportError, match="never had a 3-D fix"):
         import_ulog(ULG, ulog=_variant(ulog, drop=("vehicle_gps_position",), add=(nofix,)))

@@ -126,8 +126,15 @@ def test_command_json_and_plot(tmp_path, capsys):
     out = tmp_path / "wind"
     assert estimate_main([str(path), "--json", "--out", str(out)]) == OK
     res = json.loads(capsys.readouterr().out)
-    for key in ("speed_mps", "from_deg", "speed_std_mps", "from_std_deg", "airspeed_mps",
-                "coverage_deg", "method"):
+    for key in (
+        "speed_mps",
+        "from_deg",
+        "speed_std_mps",
+        "from_std_deg",
+        "airspeed_mps",
+        "coverage_deg",
+        "method",
+    ):
         assert key in res
     assert res["speed_mps"] == pytest.approx(5.0, abs=0.05)
     assert (out / "wind.png").read_bytes().startswith(b"\x89PNG")

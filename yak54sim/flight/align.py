@@ -112,8 +112,9 @@ def resample(track: Track, grid: np.ndarray, columns: Sequence[str]) -> dict[str
 
 
 def common_grid(tracks: Sequence[Track], step: float) -> np.ndarray:
-    """Grid from 0 to the shortest track's end, spaced ``step``."""
-    end = min(float(t.axis[-1]) for t in tracks)
+    """Grid from 0 to the end of the first (reference) track, spaced ``step``; a shorter track
+    is NaN past its end, so each pair is compared over its own overlap."""
+    end = float(tracks[0].axis[-1])
     n = int(math.floor(end / step + 1e-9)) + 1
     return np.arange(n) * step
 

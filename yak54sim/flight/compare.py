@@ -7,6 +7,7 @@
 3. y and chi_E of a log that lacks them come from its GPS through the mission's path manager.
 4. Align on time from the start of automatic flight (or distance flown), report the
    cross-correlation lag of the roll angle, and compute the per-segment differences.
+   The open-loop replay covers the first :data:`REPLAY_S` seconds unless asked otherwise.
 5. Optionally fly the scenario with ``noise_runs`` other seeds: the RMS differences a new noise
    seed alone gives, the yardstick for "within the noise".
 """
@@ -59,6 +60,10 @@ PLOT_COLUMNS = (
     "segment_is_arc",
 )
 LAG_COLUMN = "ahrs_phi_rad"
+REPLAY_S = 30.0
+"""Default length of the open-loop replay, s: without feedback the replayed aircraft drifts off
+(spiral and phugoid modes, turbulence of another seed), so the replay compares the short-term
+response, where plant mismatch shows; 0 replays the whole flight."""
 TIME_STEP_S = 0.02
 DISTANCE_STEP_M = 1.0
 
@@ -204,6 +209,7 @@ def compare_flight(
     noise_runs: int = 0,
     overrides: Sequence[str] = (),
     wind_method: str = "auto",
+    replay_s: float = REPLAY_S,
 ) -> Comparison:
     """Compare a flight log with simulation (see the module text). Raises
     :class:`FlightLogError`, :class:`CompareError` or :class:`ReplayError` on bad input."""
@@ -263,7 +269,12 @@ def compare_flight(
             notes.append(f"closed-loop run {res.status}: {res.reason}")
         if replay:
             if replay_supported():
-                rep = replay_open_loop(scenario, flight, t_auto, seed=seed)
+                rep_scenario = scenario
+                if replay_s > 0.0 and replay_s < scenario.duration_s:
+                    from sim.scenario import perturb
+
+                    rep_scenario = perturb(scenario, {"duration_s": replay_s})
+                rep = replay_open_loop(rep_scenario, flight, t_auto, seed=seed)
                 sims.append(
                     SimSide(
                         REPLAY, rep.log, 0.0, ((0, len(rep.log)),), rep.status, rep.reason, rep.seed
@@ -281,7 +292,10 @@ def compare_flight(
         tracks[s.label] = align.make_track(s.frame, s.start_s, s.segments, axis)
     step = TIME_STEP_S if axis == "time" else DISTANCE_STEP_M
     grid, aligned = align.aligned_frames(tracks, PLOT_COLUMNS, step)
-    diffs = {s.label: compare_aligned(grid, aligned, FLIGHT, s.label, "s" if axis == "time" else "m") for s in sims}
+    diffs = {
+        s.label: compare_aligned(grid, aligned, FLIGHT, s.label, "s" if axis == "time" else "m")
+        for s in sims
+    }
     lags = {
         s.label: align.xcorr_lag_s(aligned[FLIGHT][LAG_COLUMN], aligned[s.label][LAG_COLUMN], step)
         for s in sims
@@ -291,7 +305,8 @@ def compare_flight(
     for side in sims:
         try:
             sim_winds[side.label] = estimate_wind(
-                as_flight_log(side.frame, side.label), method=method  # type: ignore[arg-type]
+                as_flight_log(side.frame, side.label),
+                method=method,  # type: ignore[arg-type]
             )
         except WindRefused as exc:
             sim_winds[side.label] = str(exc)

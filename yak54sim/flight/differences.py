@@ -4,10 +4,10 @@ Quantities (thesis section 4.4: y and chi_E, Figures 4.18-4.19 and 4.22; phi_ref
 delta_a, Figures 4.19-4.20 and 4.23): ``y_m``, ``chi_e_rad`` (the difference wrapped to
 [-pi, pi)), ``ahrs_phi_rad`` (the roll each flight computer measured), ``phi_ref_rad``,
 ``delta_a_cmd_rad``, and the GPS ground speed ``gps_ground_speed_mps`` (Figure 4.16: the
-quantity a wrong wind shows in first). For each: the maximum |difference| and the RMS difference over the grid
-points where both logs have a value; angles reported in degrees (the report's boundary). A
-segment is a run of grid points with the same (mission, leg) in the reference log; each
-segment also gets each log's cross-track statistics (mean, RMS, max |y|).
+quantity a wrong wind shows in first). For each: the maximum |difference| and the RMS
+difference over the grid points where both logs have a value; angles in degrees (the report's
+boundary). A segment is a run of grid points with the same (mission, leg) in the reference
+log; each segment also gets each log's cross-track statistics (mean, RMS, max |y|).
 """
 
 from __future__ import annotations
@@ -127,7 +127,9 @@ def _span(
     )
 
 
-def segment_slices(mission: np.ndarray, leg: np.ndarray, arc: np.ndarray) -> list[tuple[str, slice]]:
+def segment_slices(
+    mission: np.ndarray, leg: np.ndarray, arc: np.ndarray
+) -> list[tuple[str, slice]]:
     """Runs of constant (mission, leg) as (label, slice); NaN labels are their own run."""
     key = np.where(np.isfinite(mission) & np.isfinite(leg), mission * 100000 + leg, -1.0)
     if key.size == 0:

@@ -111,9 +111,7 @@ BY_NAME: dict[str, FlightColumn] = {c.name: c for c in COLUMNS}
 REQUIRED: tuple[str, ...] = tuple(c.name for c in COLUMNS if c.required)
 OPTIONAL: tuple[str, ...] = tuple(c.name for c in COLUMNS if not c.required)
 NAMES: tuple[str, ...] = tuple(c.name for c in COLUMNS)
-INT_COLUMNS = frozenset(
-    {"mission_index", "leg_index", "segment_is_arc", "auto_engaged", "in_air"}
-)
+INT_COLUMNS = frozenset({"mission_index", "leg_index", "segment_is_arc", "auto_engaged", "in_air"})
 
 RANGE_LIMITS: dict[str, tuple[float, str]] = {
     "angle": (2.0 * math.pi + 0.1, "rad"),

@@ -218,9 +218,7 @@ def read_flight_log(path: str | Path, sidecar: str | Path | None = None) -> Flig
     if "auto_engaged" not in present:
         df["auto_engaged"] = 1.0
         if not simulated:
-            warnings.append(
-                "no auto_engaged column: the whole log is taken as automatic flight"
-            )
+            warnings.append("no auto_engaged column: the whole log is taken as automatic flight")
     order = list(fmt.NAMES) + [c for c in df.columns if c not in fmt.BY_NAME]
     return FlightLog(
         frame=df[order],

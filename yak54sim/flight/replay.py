@@ -164,7 +164,9 @@ def path_columns(frame: pd.DataFrame, scenario: Any, start_s: float) -> pd.DataF
     out = {c: np.full(n, np.nan) for c in ("y_m", "chi_e_rad", "chi_r_rad")}
     labels = {c: np.full(n, np.nan) for c in ("leg_index", "mission_index", "segment_is_arc")}
     t = frame["t_s"].to_numpy(float)
-    cols = [frame[c].to_numpy(float) for c in ("gps_north_m", "gps_east_m", "gps_vn_mps", "gps_ve_mps")]
+    cols = [
+        frame[c].to_numpy(float) for c in ("gps_north_m", "gps_east_m", "gps_vn_mps", "gps_ve_mps")
+    ]
     for i in np.flatnonzero(t >= start_s - 1e-9):
         vals = [c[i] for c in cols]
         if not all(math.isfinite(v) for v in vals):

@@ -55,18 +55,36 @@ def fig_ground_speed(c: Comparison) -> Any:
     """Figure 4.16: ground speed vs course, flight and simulation, with the fitted curve."""
     fig, ax = plt.subplots(figsize=(8, 4))
     s = samples(c.flight, t_start_s=c.flight_start_s)
-    ax.plot(np.degrees(s.course), s.ground_speed, ".", ms=2.5, color=COLOURS[FLIGHT],
-            label="flight: GPS (estimated)")
+    ax.plot(
+        np.degrees(s.course),
+        s.ground_speed,
+        ".",
+        ms=2.5,
+        color=COLOURS[FLIGHT],
+        label="flight: GPS (estimated)",
+    )
     for side in c.sims:
         df = side.frame
         vn, ve = df["gps_vn_mps"].to_numpy(float), df["gps_ve_mps"].to_numpy(float)
-        ax.plot(np.degrees(np.arctan2(ve, vn))[::5], np.hypot(vn, ve)[::5], ".", ms=2.0,
-                color=COLOURS[side.label], alpha=0.6, label=f"{side.label}: GPS (estimated)")
+        ax.plot(
+            np.degrees(np.arctan2(ve, vn))[::5],
+            np.hypot(vn, ve)[::5],
+            ".",
+            ms=2.0,
+            color=COLOURS[side.label],
+            alpha=0.6,
+            label=f"{side.label}: GPS (estimated)",
+        )
     if c.wind is not None:
         chi = np.linspace(-math.pi, math.pi, 361)
-        ax.plot(np.degrees(chi), c.wind.curve(chi), "k-", lw=1.2,
-                label=f"fit to the flight: {c.wind.speed_mps:.1f} m/s from "
-                f"{c.wind.from_deg:.0f} deg ({c.wind.method})")
+        ax.plot(
+            np.degrees(chi),
+            c.wind.curve(chi),
+            "k-",
+            lw=1.2,
+            label=f"fit to the flight: {c.wind.speed_mps:.1f} m/s from "
+            f"{c.wind.from_deg:.0f} deg ({c.wind.method})",
+        )
     ax.set_xlim(-180, 180)
     ax.set_xticks(range(-180, 181, 45))
     ax.set_xlabel(r"course $\chi$ [deg]")
@@ -88,12 +106,23 @@ def fig_ground_track(c: Comparison) -> Any:
         for mi in range(1 + len(schedule)):
             pts = np.array(pm.reference_points(mi))
             if pts.size:
-                ax.plot(pts[:, 1], pts[:, 0], "k:", lw=1.0,
-                        label="mission (setpoint)" if mi == 0 else None)
+                ax.plot(
+                    pts[:, 1],
+                    pts[:, 0],
+                    "k:",
+                    lw=1.0,
+                    label="mission (setpoint)" if mi == 0 else None,
+                )
     for name in _labels(c):
         a = c.aligned[name]
-        ax.plot(a["gps_east_m"], a["gps_north_m"], "-", lw=1.0, color=COLOURS[name],
-                label=f"{name}: GPS (estimated)")
+        ax.plot(
+            a["gps_east_m"],
+            a["gps_north_m"],
+            "-",
+            lw=1.0,
+            color=COLOURS[name],
+            label=f"{name}: GPS (estimated)",
+        )
     ax.set_xlabel("East [m]")
     ax.set_ylabel("North [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -110,8 +139,14 @@ def _series(c: Comparison, rows: list[tuple[str, str, float]], height: float = 5
         for name in _labels(c):
             v = c.aligned[name][col]
             if np.isfinite(v).any():
-                ax.plot(c.grid, v * factor, "-", lw=0.9, color=COLOURS[name],
-                        label=f"{name} (estimated)")
+                ax.plot(
+                    c.grid,
+                    v * factor,
+                    "-",
+                    lw=0.9,
+                    color=COLOURS[name],
+                    label=f"{name} (estimated)",
+                )
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="best")
@@ -127,13 +162,31 @@ def fig_roll(c: Comparison) -> Any:
     for name in _labels(c):
         a = c.aligned[name]
         col = COLOURS[name]
-        ax.plot(c.grid, a["phi_ref_rad"] * DEG_PER_RAD, "--", lw=0.9, color=col,
-                label=rf"{name}: $\phi_{{ref}}$ (setpoint)")
-        ax.plot(c.grid, a["ahrs_phi_rad"] * DEG_PER_RAD, "-", lw=0.9, color=col,
-                label=rf"{name}: $\phi$ (estimated)")
+        ax.plot(
+            c.grid,
+            a["phi_ref_rad"] * DEG_PER_RAD,
+            "--",
+            lw=0.9,
+            color=col,
+            label=rf"{name}: $\phi_{{ref}}$ (setpoint)",
+        )
+        ax.plot(
+            c.grid,
+            a["ahrs_phi_rad"] * DEG_PER_RAD,
+            "-",
+            lw=0.9,
+            color=col,
+            label=rf"{name}: $\phi$ (estimated)",
+        )
         if name != FLIGHT and np.isfinite(a["true_phi_rad"]).any():
-            ax.plot(c.grid, a["true_phi_rad"] * DEG_PER_RAD, ":", lw=0.8, color=col,
-                    label=rf"{name}: $\phi$ (ground truth)")
+            ax.plot(
+                c.grid,
+                a["true_phi_rad"] * DEG_PER_RAD,
+                ":",
+                lw=0.8,
+                color=col,
+                label=rf"{name}: $\phi$ (ground truth)",
+            )
     ax.set_ylabel("roll [deg]")
     ax.set_xlabel(_axis_label(c))
     ax.grid(alpha=0.3)
@@ -146,8 +199,14 @@ def fig_aileron(c: Comparison) -> Any:
     """Figure 4.20: the aileron command (setpoint) of each log."""
     fig, ax = plt.subplots(figsize=(9, 3.2))
     for name in _labels(c):
-        ax.plot(c.grid, c.aligned[name]["delta_a_cmd_rad"] * DEG_PER_RAD, "-", lw=0.8,
-                color=COLOURS[name], label=rf"{name}: $\delta_a$ (setpoint)")
+        ax.plot(
+            c.grid,
+            c.aligned[name]["delta_a_cmd_rad"] * DEG_PER_RAD,
+            "-",
+            lw=0.8,
+            color=COLOURS[name],
+            label=rf"{name}: $\delta_a$ (setpoint)",
+        )
     ax.set_ylabel(r"$\delta_a$ [deg]")
     ax.set_xlabel(_axis_label(c))
     ax.grid(alpha=0.3)
@@ -162,8 +221,14 @@ def fig_phase(c: Comparison) -> Any:
     span = 50.0
     for name in _labels(c):
         a = c.aligned[name]
-        ax.plot(a["y_m"], a["chi_e_rad"] * DEG_PER_RAD, "-", lw=0.8, color=COLOURS[name],
-                label=f"{name} (estimated)")
+        ax.plot(
+            a["y_m"],
+            a["chi_e_rad"] * DEG_PER_RAD,
+            "-",
+            lw=0.8,
+            color=COLOURS[name],
+            label=f"{name} (estimated)",
+        )
         if np.isfinite(a["y_m"]).any():
             span = max(span, float(np.nanmax(np.abs(a["y_m"]))))
     if c.scenario is not None:
@@ -173,8 +238,13 @@ def fig_phase(c: Comparison) -> Any:
         ys = np.linspace(-span, span, 401)
         chi = np.array([law.manifold_chi_e(float(v)) for v in ys])
         if np.isfinite(chi).any():
-            ax.plot(ys, chi * DEG_PER_RAD, "k--", lw=1.0,
-                    label=f"sliding manifold ({c.scenario.guidance.law})")
+            ax.plot(
+                ys,
+                chi * DEG_PER_RAD,
+                "k--",
+                lw=1.0,
+                label=f"sliding manifold ({c.scenario.guidance.law})",
+            )
     ax.set_xlabel("cross range y [m]")
     ax.set_ylabel(r"$\chi_E$ [deg]")
     ax.grid(alpha=0.3)
@@ -198,25 +268,42 @@ def build_report(c: Comparison) -> Report:
     side = c.flight.sidecar
     simulated = c.flight.simulated
     r.paragraph(
-        ("**The 'flight' log is SIMULATED** (written by the simulator in the flight format). "
-         if simulated else "")
+        (
+            "**The 'flight' log is SIMULATED** (written by the simulator in the flight format). "
+            if simulated
+            else ""
+        )
         + f"Flight log `{c.flight_path}`"
         + (f" from {side.source.kind} ({side.firmware})" if side is not None else "")
         + f"; automatic flight from t = {c.flight_start_s:.2f} s. Simulated side: "
         + ", ".join(f"**{s.label}** ({s.status})" for s in c.sims)
         + f". Aligned on {c.axis} from the start of automatic flight, grid step "
         + f"{c.grid[1] - c.grid[0] if c.grid.size > 1 else float('nan'):.3g} {c.axis_unit}, "
-        + f"overlap {c.grid[-1] if c.grid.size else 0.0:.1f} {c.axis_unit}."
+        + f"flight span {c.grid[-1] if c.grid.size else 0.0:.1f} {c.axis_unit} (each simulated "
+        + "log is compared over its own overlap with it)."
     )
     r.heading("Wind (Figure 4.16)")
     if c.wind is not None:
         w = c.wind
         r.table(
-            ["method", "speed [m/s]", "from [deg]", "airspeed [m/s]", "course coverage [deg]",
-             "GPS fixes (independent)"],
-            [[w.method, f"{w.speed_mps:.2f} ± {w.speed_std_mps:.2f}",
-              f"{w.from_deg:.1f} ± {w.from_std_deg:.1f}", w.airspeed_mps, w.coverage_deg,
-              f"{w.n_samples} ({w.n_effective:.0f})"]],
+            [
+                "method",
+                "speed [m/s]",
+                "from [deg]",
+                "airspeed [m/s]",
+                "course coverage [deg]",
+                "GPS fixes (independent)",
+            ],
+            [
+                [
+                    w.method,
+                    f"{w.speed_mps:.2f} ± {w.speed_std_mps:.2f}",
+                    f"{w.from_deg:.1f} ± {w.from_std_deg:.1f}",
+                    w.airspeed_mps,
+                    w.coverage_deg,
+                    f"{w.n_samples} ({w.n_effective:.0f})",
+                ]
+            ],
             caption="Steady wind estimated from the flight (± one standard deviation); the "
             "simulation flies it.",
         )
@@ -229,29 +316,61 @@ def build_report(c: Comparison) -> Report:
             continue
         dw, m = wind_difference(c.wind, est)
         wrows.append(
-            [lab, est.method, f"{est.speed_mps:.2f} ± {est.speed_std_mps:.2f}",
-             f"{est.from_deg:.1f} ± {est.from_std_deg:.1f}", dw, m,
-             "beyond the fits' uncertainty" if m > WIND_MAHALANOBIS_95 else "within it"]
+            [
+                lab,
+                est.method,
+                f"{est.speed_mps:.2f} ± {est.speed_std_mps:.2f}",
+                f"{est.from_deg:.1f} ± {est.from_std_deg:.1f}",
+                dw,
+                m,
+                "beyond the fits' uncertainty" if m > WIND_MAHALANOBIS_95 else "within it",
+            ]
         )
     if wrows:
         r.table(
-            ["simulated log", "method", "speed [m/s]", "from [deg]",
-             "|w_sim - w_flight| [m/s]", "Mahalanobis distance", "verdict"],
+            [
+                "simulated log",
+                "method",
+                "speed [m/s]",
+                "from [deg]",
+                "|w_sim - w_flight| [m/s]",
+                "Mahalanobis distance",
+                "verdict",
+            ],
             wrows,
             caption="The same fit on each simulated log: a simulated wind that differs from the "
             f"flight's shows here first (beyond = distance > {WIND_MAHALANOBIS_95:.2f}, the 95 % "
             "point for two components).",
         )
-    r.figure(fig_ground_speed(c), "fig4_16_ground_speed_vs_course",
-             "Ground speed vs course (Figure 4.16 form)")
+    r.figure(
+        fig_ground_speed(c),
+        "fig4_16_ground_speed_vs_course",
+        "Ground speed vs course (Figure 4.16 form)",
+    )
     if c.initial is not None:
         i = c.initial
         r.heading("Initial conditions flown")
         r.table(
-            ["north [m]", "east [m]", "altitude [m]", "airspeed [m/s]", "heading [deg]",
-             "bank at start [deg]", "duration [s]"],
-            [[i.north_m, i.east_m, i.altitude_m, i.airspeed_mps, i.heading_deg, i.bank_deg,
-              i.duration_s]],
+            [
+                "north [m]",
+                "east [m]",
+                "altitude [m]",
+                "airspeed [m/s]",
+                "heading [deg]",
+                "bank at start [deg]",
+                "duration [s]",
+            ],
+            [
+                [
+                    i.north_m,
+                    i.east_m,
+                    i.altitude_m,
+                    i.airspeed_mps,
+                    i.heading_deg,
+                    i.bank_deg,
+                    i.duration_s,
+                ]
+            ],
             caption="The flight's state at the start of automatic flight, placed into the "
             "simulation (which starts trimmed, wings level).",
         )
@@ -269,16 +388,28 @@ def build_report(c: Comparison) -> Report:
         for q in QUANTITIES:
             noise = c.noise_rms.get(q.name, math.nan) if c.noise_rms else math.nan
             rms = d.overall.rms[q.name]
-            rows.append([q.name, q.unit, d.overall.max_abs[q.name], rms, noise,
-                         _verdict(c, q.name, rms)])
+            rows.append(
+                [q.name, q.unit, d.overall.max_abs[q.name], rms, noise, _verdict(c, q.name, rms)]
+            )
         r.table(
-            ["quantity", "unit", "max |difference|", "RMS difference",
-             "RMS a new noise seed gives", "verdict"],
+            [
+                "quantity",
+                "unit",
+                "max |difference|",
+                "RMS difference",
+                "RMS a new noise seed gives",
+                "verdict",
+            ],
             rows,
-            caption=(f"Over the whole overlap ({d.overall.n} grid points). "
-                     + (f"Noise yardstick: mean over {c.noise_runs} runs of the scenario with "
-                        f"other seeds; beyond the noise = RMS > {NOISE_FACTOR:g} x it."
-                        if c.noise_rms else "No noise runs (--noise-runs 0).")),
+            caption=(
+                f"Over the whole overlap ({d.overall.n} grid points). "
+                + (
+                    f"Noise yardstick: mean over {c.noise_runs} runs of the scenario with "
+                    f"other seeds; beyond the noise = RMS > {NOISE_FACTOR:g} x it."
+                    if c.noise_rms
+                    else "No noise runs (--noise-runs 0)."
+                )
+            ),
         )
         seg_rows = []
         for sg in d.segments:
@@ -295,28 +426,44 @@ def build_report(c: Comparison) -> Report:
         ct_rows = []
         for sg in d.segments:
             f, o = sg.cross_track[FLIGHT], sg.cross_track[s.label]
-            ct_rows.append([sg.label, f.mean_m, f.rms_m, f.max_abs_m, o.mean_m, o.rms_m,
-                            o.max_abs_m])
+            ct_rows.append(
+                [sg.label, f.mean_m, f.rms_m, f.max_abs_m, o.mean_m, o.rms_m, o.max_abs_m]
+            )
         r.table(
-            ["segment", "flight mean y [m]", "flight RMS y [m]", "flight max |y| [m]",
-             f"{s.label} mean y [m]", f"{s.label} RMS y [m]", f"{s.label} max |y| [m]"],
+            [
+                "segment",
+                "flight mean y [m]",
+                "flight RMS y [m]",
+                "flight max |y| [m]",
+                f"{s.label} mean y [m]",
+                f"{s.label} RMS y [m]",
+                f"{s.label} max |y| [m]",
+            ],
             ct_rows,
             caption="Cross-track statistics of each log per segment.",
         )
     r.heading("Figures (Figures 4.17-4.23 forms)")
     r.figure(fig_ground_track(c), "fig4_17_ground_track", "Mission and ground tracks (Figure 4.17)")
     r.figure(
-        _series(c, [("y_m", "cross range y [m]", 1.0),
-                    ("chi_e_rad", r"$\chi_E$ [deg]", DEG_PER_RAD)]),
-        "fig4_18_y_chi_e", "Cross range y and intercept course chi_E (Figures 4.18, 4.22)",
+        _series(
+            c, [("y_m", "cross range y [m]", 1.0), ("chi_e_rad", r"$\chi_E$ [deg]", DEG_PER_RAD)]
+        ),
+        "fig4_18_y_chi_e",
+        "Cross range y and intercept course chi_E (Figures 4.18, 4.22)",
     )
     r.figure(fig_roll(c), "fig4_19_roll", "phi_ref (setpoint) and phi (Figures 4.19, 4.23)")
     r.figure(fig_aileron(c), "fig4_20_aileron", "Aileron command delta_a (Figures 4.20, 4.23)")
-    r.figure(fig_phase(c), "fig4_21_phase_portrait",
-             "Phase portrait with the sliding manifold (Figure 4.21)")
+    r.figure(
+        fig_phase(c),
+        "fig4_21_phase_portrait",
+        "Phase portrait with the sliding manifold (Figure 4.21)",
+    )
     if any(np.isfinite(c.aligned[n]["sigma"]).any() for n in _labels(c)):
-        r.figure(_series(c, [("sigma", "sliding variable", 1.0)], height=3.0),
-                 "fig4_23_sliding_variable", "Sliding variable (Figure 4.23)")
+        r.figure(
+            _series(c, [("sigma", "sliding variable", 1.0)], height=3.0),
+            "fig4_23_sliding_variable",
+            "Sliding variable (Figure 4.23)",
+        )
     if c.notes:
         r.heading("Notes")
         r.bullets(c.notes)
@@ -335,9 +482,14 @@ def summary(c: Comparison) -> dict[str, Any]:
         "lags": {k: {"lag": v[0], "correlation": v[1]} for k, v in c.lags.items()},
         "noise_rms": c.noise_rms,
         "sim_winds": {
-            k: (v if isinstance(v, str) else v.as_dict()
-                | dict(zip(("difference_mps", "mahalanobis"), wind_difference(c.wind, v),
-                           strict=True)))
+            k: (
+                v
+                if isinstance(v, str)
+                else v.as_dict()
+                | dict(
+                    zip(("difference_mps", "mahalanobis"), wind_difference(c.wind, v), strict=True)
+                )
+            )
             for k, v in c.sim_winds.items()
             if c.wind is not None
         },
@@ -350,8 +502,14 @@ def summary(c: Comparison) -> dict[str, Any]:
             "status": s.status,
             "overall": {"max_abs": dict(d.overall.max_abs), "rms": dict(d.overall.rms)},
             "segments": [
-                {"label": sg.label, "start": sg.start, "end": sg.end, "n": sg.n,
-                 "max_abs": dict(sg.max_abs), "rms": dict(sg.rms)}
+                {
+                    "label": sg.label,
+                    "start": sg.start,
+                    "end": sg.end,
+                    "n": sg.n,
+                    "max_abs": dict(sg.max_abs),
+                    "rms": dict(sg.rms),
+                }
                 for sg in d.segments
             ],
         }

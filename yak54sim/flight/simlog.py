@@ -29,12 +29,16 @@ def flight_sidecar(scenario: Any, seed: int, scenario_ref: str = "", note: str =
     i = scenario.initial
     digest = hashlib.sha256(scenario.to_yaml().encode("utf-8")).hexdigest()
     return fmt.Sidecar(
-        origin=fmt.Origin(lat_deg=i.home_lat_deg, lon_deg=i.home_lon_deg, alt_msl_m=i.home_alt_msl_m),
+        origin=fmt.Origin(
+            lat_deg=i.home_lat_deg, lon_deg=i.home_lon_deg, alt_msl_m=i.home_alt_msl_m
+        ),
         source=fmt.Source(
             kind="yak54sim", file=f"{scenario.name} seed {seed}", sha256=digest, simulated=True
         ),
         firmware="yak54sim (simulated; not a real flight)",
         vehicle="scaled YAK-54 (JSBSim model)",
         scenario=scenario_ref,
-        notes=[n for n in ("SIMULATED LOG: written by the simulator, not by an aircraft", note) if n],
+        notes=[
+            n for n in ("SIMULATED LOG: written by the simulator, not by an aircraft", note) if n
+        ],
     )

@@ -50,8 +50,8 @@ from yak54sim.flight.attitude import euler_from_quaternion
 from yak54sim.flight.geo import ne_from_latlon
 from yak54sim.flight.importing import (
     DEFAULT_THROWS_DEG,
-    LogImportError,
     ImportResult,
+    LogImportError,
     file_sha256,
     flight_phase_notes,
 )
@@ -214,7 +214,9 @@ def import_ulog(
         put("px4_track_error_m", _t(lat_g[1]), lat_g[1]["xtrack_error"])
         found["lateral guidance"] = lat_g[0]
     else:
-        notes.append("no fixed-wing lateral guidance status (npfg_status, position_controller_status)")
+        notes.append(
+            "no fixed-wing lateral guidance status (npfg_status, position_controller_status)"
+        )
 
     status = topics.first("vehicle_status", field="nav_state")
     if status is not None:

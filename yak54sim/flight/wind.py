@@ -16,7 +16,8 @@ the steady wind is their mean, its uncertainty the standard error with the same 
 correction.
 
 ``method="auto"`` uses the triangle when airspeed is logged (in at least half the fixes) and the
-circle otherwise; the result says which method was used. Refusals (:class:`WindRefused`) say why: course coverage below
+circle otherwise; the result says which method was used. Refusals (:class:`WindRefused`) say
+why: course coverage below
 :data:`MIN_COVERAGE_DEG` (the circle is not determined by an arc), an airspeed that varies by
 more than :data:`MAX_AIRSPEED_SPREAD_MPS` (the circle assumes it constant), too few fixes.
 
@@ -157,7 +158,9 @@ class WindSamples:
         return np.hypot(self.vn, self.ve)
 
 
-def samples(log: FlightLog, t_start_s: float | None = None, t_end_s: float | None = None) -> WindSamples:
+def samples(
+    log: FlightLog, t_start_s: float | None = None, t_end_s: float | None = None
+) -> WindSamples:
     """Distinct GPS fixes of the automatic, airborne part of the log within [t_start, t_end]:
     a row whose GPS velocity equals the previous row's is the same fix held by the logger."""
     df = log.frame

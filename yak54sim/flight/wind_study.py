@@ -60,9 +60,10 @@ class Case:
 
     @property
     def covered(self) -> bool:
-        return abs(self.speed_err_mps) <= COVER_SIGMAS * self.speed_std_mps and abs(
-            self.dir_err_deg
-        ) <= COVER_SIGMAS * self.from_std_deg
+        return (
+            abs(self.speed_err_mps) <= COVER_SIGMAS * self.speed_std_mps
+            and abs(self.dir_err_deg) <= COVER_SIGMAS * self.from_std_deg
+        )
 
 
 def wind_for_run(i: int, seed0: int = 7000) -> tuple[float, float]:

@@ -19,31 +19,56 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight
         "otherwise the scenario (--scenario, or the sidecar's scenario key) is flown from the "
         "flight's initial conditions with the wind estimated from the flight, in closed loop "
         "and as an open-loop replay of the logged surface commands. Writes OUT/report.md, "
-        "OUT/report.html and OUT/figures/. Exit 1 when a simulated run diverged.",
+        "OUT/report.html and OUT/figures/. Exit 1 when the closed-loop run diverged.",
     )
     ap.add_argument("flight", type=Path, help="flight-log CSV (docs/flight-log-format.md)")
     ap.add_argument("--sim", type=Path, help="a simulated run.csv to compare against")
     ap.add_argument("--scenario", type=Path, help="scenario with the mission, law and aircraft")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="override a scenario key (repeatable), e.g. guidance.law=pigc")
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key (repeatable), e.g. guidance.law=pigc",
+    )
     ap.add_argument("--seed", type=int, help="noise seed of the simulated runs")
-    ap.add_argument("--align", choices=("time", "distance"), default="time",
-                    help="time from the start of automatic flight (default) or distance flown")
+    ap.add_argument(
+        "--align",
+        choices=("time", "distance"),
+        default="time",
+        help="time from the start of automatic flight (default) or distance flown",
+    )
     ap.add_argument("--no-replay", action="store_true", help="skip the open-loop replay")
-    ap.add_argument("--noise-runs", type=int, default=0, metavar="N",
-                    help="fly the scenario with N other seeds to measure what noise alone "
-                    "explains (default 0)")
+    ap.add_argument(
+        "--replay-s",
+        type=float,
+        default=30.0,
+        metavar="S",
+        help="length of the open-loop replay from the automatic start, s (default "
+        "30: open loop, the aircraft drifts off; 0: the whole flight)",
+    )
+    ap.add_argument(
+        "--noise-runs",
+        type=int,
+        default=0,
+        metavar="N",
+        help="fly the scenario with N other seeds to measure what noise alone explains (default 0)",
+    )
     ap.add_argument("--wind-method", choices=("auto", "circle", "triangle"), default="auto")
-    ap.add_argument("--out", type=Path, default=Path("compare"),
-                    help="report folder (default ./compare)")
+    ap.add_argument(
+        "--out", type=Path, default=Path("compare"), help="report folder (default ./compare)"
+    )
     ap.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
     args = ap.parse_args(argv)
+    if not args.replay_s >= 0.0:
+        error(prog, f"--replay-s {args.replay_s}: must be >= 0 s")
+        return BAD_INPUT
     if not 0 <= args.noise_runs <= 100:
         error(prog, f"--noise-runs {args.noise_runs}: allowed 0..100")
         return BAD_INPUT
 
-    from yak54sim.flight.compare import CompareError, compare_flight
+    from yak54sim.flight.compare import REPLAY, CompareError, compare_flight
     from yak54sim.flight.reader import FlightLogError
     from yak54sim.flight.replay import ReplayError
     from yak54sim.flight.report import summary, write_report
@@ -59,6 +84,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight
             noise_runs=args.noise_runs,
             overrides=args.set,
             wind_method=args.wind_method,
+            replay_s=args.replay_s,
         )
     except (FlightLogError, CompareError, ReplayError) as exc:
         error(prog, str(exc))
@@ -79,9 +105,16 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight
                 f"{s.label} - flight ({s.status}): "
                 + ", ".join(
                     f"{q} max {d.max_abs[q]:.2f} RMS {d.rms[q]:.2f} {u}"
-                    for q, u in (("y", "m"), ("chi_E", "deg"), ("phi", "deg"),
-                                 ("phi_ref", "deg"), ("delta_a", "deg"))
+                    for q, u in (
+                        ("y", "m"),
+                        ("chi_E", "deg"),
+                        ("phi", "deg"),
+                        ("phi_ref", "deg"),
+                        ("delta_a", "deg"),
+                    )
                 )
             )
         print(f"wrote {md} and {html}")
-    return FAILED if any(s.status != "completed" for s in cmp.sims) else OK
+    # the open-loop replay may leave the envelope (no feedback): reported, not a failure
+    failed = [s for s in cmp.sims if s.status != "completed" and s.label != REPLAY]
+    return FAILED if failed else OK

@@ -28,8 +28,9 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim estimate-wind"
     )
     ap.add_argument("--start", type=float, help="use fixes from this t_s on, s")
     ap.add_argument("--end", type=float, help="use fixes up to this t_s, s")
-    ap.add_argument("--out", type=Path, help="folder for wind.png (Vg vs chi with the fit) "
-                    "and wind.json")
+    ap.add_argument(
+        "--out", type=Path, help="folder for wind.png (Vg vs chi with the fit) and wind.json"
+    )
     ap.add_argument("--json", action="store_true", help="print the result as one JSON object")
     ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
     args = ap.parse_args(argv)
