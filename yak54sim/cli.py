@@ -2,16 +2,16 @@
 
 Each subcommand is a thin layer over a library function, in its own module, imported only when
 it is called (so ``yak54sim --help`` and a bad argument cost no JSBSim, pandas or matplotlib
-start). Shared conventions: the exit codes of :mod:`yak54sim.exit_codes` (listed by every
-``--help``), ``--quiet`` to print nothing but errors, ``--out`` for where results go, and
-``--json`` where a result is printed.
+start). Shared conventions (:func:`yak54sim.arguments.subcommand_parser` builds every
+subcommand's parser): the exit codes of :mod:`yak54sim.exit_codes` (listed by every ``--help``),
+``--quiet`` to print nothing but errors, ``--out`` for where results go, and ``--json`` where a
+result is printed.
 
 ``run-scenario FILE ...`` is the same as ``yak54sim run FILE ...``.
 """
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import sys
 from collections.abc import Sequence
@@ -38,6 +38,15 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "compare-flight": (
         "yak54sim.flight.cli.compare_flight",
         "flight vs simulation: differences per segment, report.md and report.html",
+    ),
+    "sweep": (
+        "yak54sim.sweep.cli",
+        "fly a Monte Carlo sweep file (plan, resumable results, report)",
+    ),
+    "sweep-report": ("yak54sim.sweep.report", "regenerate a sweep's report from its results"),
+    "sweep-rerun": (
+        "yak54sim.sweep.rerun",
+        "fly one row of a sweep alone (same log, byte for byte)",
     ),
 }
 
@@ -76,24 +85,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return BAD_INPUT
     module = importlib.import_module(SUBCOMMANDS[name][0])
     return int(module.main(rest, prog=f"yak54sim {name}"))
-
-
-def subcommand_parser(prog: str, description: str) -> argparse.ArgumentParser:
-    """An argument parser with the shared conventions: the exit-code table as epilog, and
-    usage errors reported as bad input (exit 2) without a traceback."""
-    return _Parser(
-        prog=prog,
-        description=description,
-        epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(BAD_INPUT)
 
 
 def run_scenario_main() -> int:

@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from yak54sim.cli import subcommand_parser
+from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, OK, OUTPUT_ERROR
 from yak54sim.flight.cli import error, print_json, warn
 
