@@ -266,3 +266,37 @@ def test_compare_flight_runs_the_replay(flight_folder):
     assert labels == ["sim closed loop", "sim open-loop replay"]
     assert all(s.status == "completed" for s in cmp.sims)
     assert cmp.differences["sim open-loop replay"].overall.n > 0
+
+
+def test_flight_conditioned_envelope(flight_folder, tmp_path, capsys):
+    """Ten runs through the project's pool around the scenario built from the flight: the
+    flight (a simulation of the same plant) sits inside the band most of the time; the same
+    flight shifted 25 m to the right is outside it and ranks at the top."""
+    from yak54sim.flight.envelope import percentile_rank
+    from yak54sim.flight.report import align_flight_y, summary, write_report
+
+    cmp = compare_flight(
+        flight_folder / "flight.csv",
+        scenario_path=LOITER,
+        seed=4,
+        replay=False,
+        envelope_runs=10,
+        workers=2,
+    )
+    e = cmp.envelope
+    env = summary(cmp)["envelope"]
+    assert env["runs"] == 10 and env["completed"] == 10
+    assert env["inside_share"] > 0.5
+    assert all(0.0 <= r <= 100.0 for r in env["percentile_ranks"].values())
+    write_report(cmp, tmp_path / "env")
+    assert "Flight-conditioned Monte Carlo" in (tmp_path / "env" / "report.md").read_text()
+    assert (tmp_path / "env" / "figures" / "envelope_y.png").stat().st_size > 5000
+
+    fy = align_flight_y(cmp, e.grid) + 25.0
+    ok = np.isfinite(fy) & np.isfinite(e.y_low)
+    assert np.mean((fy[ok] >= e.y_low[ok]) & (fy[ok] <= e.y_high[ok])) < 0.05
+    assert percentile_rank(float(np.nanmean(fy)), e.run_metrics["y_mean_m"].to_numpy()) == 100.0
+    for bad in (["--envelope", "1"], ["--workers", "0"]):
+        code = compare_main([str(flight_folder / "flight.csv"), "--scenario", str(LOITER), *bad])
+        assert code == BAD_INPUT
+    assert "--envelope 1: allowed 0 (off) or 2..10000 runs" in capsys.readouterr().err

@@ -108,6 +108,8 @@ class Comparison:
     """quantity -> mean RMS difference between the closed-loop run and the same scenario flown
     with another noise seed (``noise_runs`` of them); None when not computed."""
     noise_runs: int
+    envelope: Any = None
+    """The flight-conditioned Monte Carlo (:class:`yak54sim.flight.envelope.Envelope`) or None."""
     sim_winds: dict[str, WindEstimate | str] = field(default_factory=dict)
     """label -> the wind fitted to that simulated log by the same method (or why not)."""
     notes: list[str] = field(default_factory=list)
@@ -210,6 +212,8 @@ def compare_flight(
     overrides: Sequence[str] = (),
     wind_method: str = "auto",
     replay_s: float = REPLAY_S,
+    envelope_runs: int = 0,
+    workers: int | None = None,
 ) -> Comparison:
     """Compare a flight log with simulation (see the module text). Raises
     :class:`FlightLogError`, :class:`CompareError` or :class:`ReplayError` on bad input."""
@@ -320,8 +324,31 @@ def compare_flight(
             if base is None:
                 base = fly_closed_loop(scenario, seed=s_seed).log
             noise = _noise_rms(scenario, base, s_seed, noise_runs, axis)
+    envelope = None
+    if envelope_runs > 0:
+        if sim_path is not None:
+            notes.append(
+                "no envelope: it is flown around the scenario built from the flight "
+                "(leave out --sim)"
+            )
+        else:
+            from yak54sim.flight.envelope import METRICS, flight_envelope
+
+            tr = align.make_track(flight_frame, t_auto, flight.segments(), "time")
+            tgrid = align.common_grid([tr], TIME_STEP_S)
+            fcols = align.resample(tr, tgrid, sorted({m[0] for m in METRICS.values()}))
+            envelope = flight_envelope(
+                scenario,
+                wind,
+                tgrid,
+                fcols,
+                runs=envelope_runs,
+                seed=scenario.seed if seed is None else int(seed),
+                workers=workers,
+            )
     return Comparison(
         flight_path=flight_path,
+        envelope=envelope,
         flight=flight,
         flight_frame=flight_frame,
         flight_start_s=t_auto,

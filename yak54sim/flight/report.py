@@ -464,10 +464,80 @@ def build_report(c: Comparison) -> Report:
             "fig4_23_sliding_variable",
             "Sliding variable (Figure 4.23)",
         )
+    if c.envelope is not None:
+        _envelope_section(r, c)
     if c.notes:
         r.heading("Notes")
         r.bullets(c.notes)
     return r
+
+
+def fig_envelope(c: Comparison) -> Any:
+    """The runs' 5-95 % band of y(t) with the flight's y."""
+    e = c.envelope
+    fig, ax = plt.subplots(figsize=(9, 3.8))
+    ax.fill_between(
+        e.grid,
+        e.y_low,
+        e.y_high,
+        color="tab:blue",
+        alpha=0.25,
+        label=f"simulations: 5-95 % band ({e.completed} runs)",
+    )
+    ax.plot(e.grid, e.y_median, "-", color="tab:blue", lw=0.8, label="simulations: median")
+    fy = align_flight_y(c, e.grid)
+    ax.plot(e.grid, fy, "-", color=COLOURS[FLIGHT], lw=0.9, label="flight (estimated)")
+    ax.set_xlabel("time from the start of automatic flight [s]")
+    ax.set_ylabel("cross range y [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def align_flight_y(c: Comparison, grid: np.ndarray) -> np.ndarray:
+    from yak54sim.flight import align
+
+    tr = align.make_track(c.flight_frame, c.flight_start_s, c.flight.segments(), "time")
+    return align.resample(tr, grid, ["y_m"])["y_m"]
+
+
+def _envelope_section(r: Report, c: Comparison) -> None:
+    from yak54sim.flight.envelope import BAND, IC_STD, METRICS
+
+    e = c.envelope
+    r.heading("Flight-conditioned Monte Carlo")
+    r.paragraph(
+        f"{e.runs} simulations around the scenario built from the flight ({e.completed} "
+        f"completed; {', '.join(f'{k} {v}' for k, v in sorted(e.statuses.items()))}): the "
+        "steady wind drawn from the flight's fitted wind and its covariance, the initial "
+        "conditions dispersed ("
+        + ", ".join(f"`{k}` sigma {v:g}" for k, v in IC_STD.items())
+        + "), each run with its own noise and turbulence seed. The flight's y(t) lies inside "
+        f"the runs' {BAND[0]:g}-{BAND[1]:g} % band for **{e.inside_share * 100:.0f} %** of "
+        "its time."
+    )
+    rows = []
+    for name, (_, unit, _, _) in METRICS.items():
+        v = e.run_metrics[name].to_numpy(float)
+        lo, med, hi = np.nanpercentile(v, [BAND[0], 50.0, BAND[1]])
+        rows.append([name, unit, e.flight_metrics[name], lo, med, hi, e.ranks[name]])
+    r.table(
+        [
+            "metric",
+            "unit",
+            "flight",
+            f"sims {BAND[0]:g} %",
+            "sims median",
+            f"sims {BAND[1]:g} %",
+            "flight's percentile rank [%]",
+        ],
+        rows,
+        caption="The same metrics on the flight and on every run (what the flight computer saw "
+        "over the compared span); a rank near 0 or 100 % is a flight the simulations do not "
+        "explain.",
+    )
+    r.figure(fig_envelope(c), "envelope_y", "The flight's y(t) in the simulated envelope")
 
 
 def summary(c: Comparison) -> dict[str, Any]:
@@ -494,6 +564,15 @@ def summary(c: Comparison) -> dict[str, Any]:
             if c.wind is not None
         },
         "notes": c.notes,
+        "envelope": None
+        if c.envelope is None
+        else {
+            "runs": c.envelope.runs,
+            "completed": c.envelope.completed,
+            "inside_share": c.envelope.inside_share,
+            "flight_metrics": dict(c.envelope.flight_metrics),
+            "percentile_ranks": dict(c.envelope.ranks),
+        },
         "sims": {},
     }
     for s in c.sims:

@@ -54,6 +54,17 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight
         metavar="N",
         help="fly the scenario with N other seeds to measure what noise alone explains (default 0)",
     )
+    ap.add_argument(
+        "--envelope",
+        type=int,
+        default=0,
+        metavar="N",
+        help="flight-conditioned Monte Carlo: N runs dispersed around the flight's "
+        "wind (its uncertainty), initial conditions and turbulence (default 0)",
+    )
+    ap.add_argument(
+        "--workers", type=int, help="worker processes for --envelope (default: all cores)"
+    )
     ap.add_argument("--wind-method", choices=("auto", "circle", "triangle"), default="auto")
     ap.add_argument(
         "--out", type=Path, default=Path("compare"), help="report folder (default ./compare)"
@@ -63,6 +74,12 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight
     args = ap.parse_args(argv)
     if not args.replay_s >= 0.0:
         error(prog, f"--replay-s {args.replay_s}: must be >= 0 s")
+        return BAD_INPUT
+    if not (args.envelope == 0 or 2 <= args.envelope <= 10000):
+        error(prog, f"--envelope {args.envelope}: allowed 0 (off) or 2..10000 runs")
+        return BAD_INPUT
+    if args.workers is not None and args.workers < 1:
+        error(prog, f"--workers {args.workers}: must be >= 1")
         return BAD_INPUT
     if not 0 <= args.noise_runs <= 100:
         error(prog, f"--noise-runs {args.noise_runs}: allowed 0..100")
@@ -85,6 +102,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight
             overrides=args.set,
             wind_method=args.wind_method,
             replay_s=args.replay_s,
+            envelope_runs=args.envelope,
+            workers=args.workers,
         )
     except (FlightLogError, CompareError, ReplayError) as exc:
         error(prog, str(exc))
@@ -113,6 +132,13 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim compare-flight
                         ("delta_a", "deg"),
                     )
                 )
+            )
+        if cmp.envelope is not None:
+            e = cmp.envelope
+            print(
+                f"envelope ({e.completed}/{e.runs} runs): flight y inside the 5-95 % band "
+                f"{e.inside_share * 100:.0f} % of the time; percentile ranks "
+                + ", ".join(f"{k} {v:.0f} %" for k, v in e.ranks.items())
             )
         print(f"wrote {md} and {html}")
     # the open-loop replay may leave the envelope (no feedback): reported, not a failure
