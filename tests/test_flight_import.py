@@ -200,6 +200,12 @@ def test_import_log_command(tmp_path, capsys, src):
 
     assert estimate_main([str(out)]) == FAILED
     assert "no flight phase in the log?" in capsys.readouterr().err
+    from yak54sim.flight.cli.compare_flight import main as compare_main
+
+    scenario = Path(__file__).resolve().parents[1] / "scenarios" / "loiter.yaml"
+    code = compare_main([str(out), "--scenario", str(scenario), "--out", str(tmp_path / "c")])
+    assert code == BAD_INPUT
+    assert "no automatic flight (auto_engaged never 1 while airborne)" in capsys.readouterr().err
 
 
 def res_sha(path: Path) -> str:
