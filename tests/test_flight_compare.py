@@ -300,3 +300,16 @@ def test_flight_conditioned_envelope(flight_folder, tmp_path, capsys):
         code = compare_main([str(flight_folder / "flight.csv"), "--scenario", str(LOITER), *bad])
         assert code == BAD_INPUT
     assert "--envelope 1: allowed 0 (off) or 2..10000 runs" in capsys.readouterr().err
+
+
+def test_flight_sample_regenerates(tmp_path):
+    """scenarios/flight-sample/flight.csv is what `python -m yak54sim.flight.sample` writes, byte
+    for byte, and its sidecar says it is simulated."""
+    from yak54sim.flight import format as fmt
+    from yak54sim.flight.sample import OUT, make
+
+    path = make(tmp_path)
+    assert path.read_bytes() == (OUT / "flight.csv").read_bytes()
+    side = fmt.read_sidecar(OUT / "flight.json")
+    assert side.source.simulated and side.scenario == "mission.yaml"
+    assert fmt.read_sidecar(tmp_path / "flight.json") == side
