@@ -31,6 +31,18 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
         "yak54sim.reproduce.cli",
         "fly the thesis's flight experiments and write the comparison report",
     ),
+    "import-log": (
+        "yak54sim.flight.cli.import_log",
+        "PX4 ULog / ArduPilot DataFlash log -> the flight-log CSV and its sidecar",
+    ),
+    "estimate-wind": (
+        "yak54sim.flight.cli.estimate_wind",
+        "steady wind of a log from ground speed vs course (or the wind triangle)",
+    ),
+    "compare-flight": (
+        "yak54sim.flight.cli.compare_flight",
+        "flight vs simulation: differences per segment, report.md and report.html",
+    ),
     "sweep": (
         "yak54sim.sweep.cli",
         "fly a Monte Carlo sweep file (plan, resumable results, report)",
