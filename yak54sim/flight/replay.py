@@ -48,6 +48,9 @@ class InitialState:
     east_m: float
     altitude_m: float
     airspeed_mps: float
+    course_deg: float
+    """Ground course (GPS velocity): the scenario's ``initial.course_deg`` is a ground course,
+    the trim flown in the air mass of the estimated wind gives the heading."""
     heading_deg: float
     bank_deg: float
     duration_s: float
@@ -93,18 +96,21 @@ def initial_state(log: FlightLog, scenario: Any, wind: WindEstimate | None) -> I
     alt = _first_finite(log, "gps_alt_m", i) + du
     psi = _first_finite(log, "ahrs_psi_rad", i)
     va = _first_finite(log, "pitot_airspeed_mps", i)
+    vn, ve = _first_finite(log, "gps_vn_mps", i), _first_finite(log, "gps_ve_mps", i)
     if not math.isfinite(va):
-        vn, ve = _first_finite(log, "gps_vn_mps", i), _first_finite(log, "gps_ve_mps", i)
         wn, we = (wind.wind_n_mps, wind.wind_e_mps) if wind is not None else (0.0, 0.0)
         va = math.hypot(vn - wn, ve - we)
-    if not all(math.isfinite(v) for v in (north, east, alt, psi, va)):
-        raise ReplayError(f"{log.path}: position, heading or speed missing at t = {t_auto:.2f} s")
+    if not all(math.isfinite(v) for v in (north, east, alt, psi, va, vn, ve)):
+        raise ReplayError(
+            f"{log.path}: position, velocity, heading or speed missing at t = {t_auto:.2f} s"
+        )
     return InitialState(
         t_auto_s=t_auto,
         north_m=north,
         east_m=east,
         altitude_m=alt,
         airspeed_mps=va,
+        course_deg=math.atan2(ve, vn) * DEG_PER_RAD,
         heading_deg=psi * DEG_PER_RAD,
         bank_deg=_first_finite(log, "ahrs_phi_rad", i) * DEG_PER_RAD,
         duration_s=float(log.t_s[-1] - t_auto),
@@ -127,7 +133,7 @@ def scenario_from_flight(
         "initial.east_m": ic.east_m,
         "initial.altitude_m": min(max(ic.altitude_m, 20.0), 3000.0),
         "initial.airspeed_mps": min(max(ic.airspeed_mps, 22.0), 45.0),
-        "initial.course_deg": ic.heading_deg,
+        "initial.course_deg": ic.course_deg,
         "duration_s": max(ic.duration_s, 1.0),
     }
     if changes["initial.altitude_m"] != ic.altitude_m:

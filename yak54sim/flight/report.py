@@ -356,6 +356,7 @@ def build_report(c: Comparison) -> Report:
                 "east [m]",
                 "altitude [m]",
                 "airspeed [m/s]",
+                "ground course [deg]",
                 "heading [deg]",
                 "bank at start [deg]",
                 "duration [s]",
@@ -366,13 +367,15 @@ def build_report(c: Comparison) -> Report:
                     i.east_m,
                     i.altitude_m,
                     i.airspeed_mps,
+                    i.course_deg,
                     i.heading_deg,
                     i.bank_deg,
                     i.duration_s,
                 ]
             ],
             caption="The flight's state at the start of automatic flight, placed into the "
-            "simulation (which starts trimmed, wings level).",
+            "simulation (which starts trimmed in the air mass of the estimated wind, on the "
+            "flight's ground course, wings level).",
         )
     r.heading("Alignment")
     r.table(
