@@ -148,7 +148,8 @@ class Report:
                 out += [
                     "| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in cells
                 ]
-                out += ([f"*{caption}*"] if caption else []) + [""]
+                out += ["", f"*{caption}*"] if caption else []  # a blank line ends the table
+                out += [""]
             elif kind == "figure":
                 out += [f"![{b.caption or b.name}](figures/{b.name}.png)", ""]
                 if b.caption:

@@ -126,7 +126,7 @@ def _wait_for_flight(proc: subprocess.Popen, parent: Path, timeout_s: float = 60
         assert proc.poll() is None, proc.stderr.read()
         assert time.monotonic() - t0 < timeout_s
         time.sleep(0.05)
-    time.sleep(2.0)  # JSBSim start and trim, then some flight
+    time.sleep(5.0)  # JSBSim start and trim (slow on a loaded machine), then some flight
 
 
 @pytest.mark.parametrize(

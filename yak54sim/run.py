@@ -316,7 +316,8 @@ def _fly_and_write(
     try:
         result = run(scenario, duration_s=args.duration, progress=progress, stop=sig.stop)
     except (SetupError, PlantError) as exc:
-        _err(prog, f"{args.file}: {exc}" if isinstance(exc, PlantError) else str(exc))
+        # a PlantError is about the model or the trim, not the scenario file: say so
+        _err(prog, f"plant: {exc}" if isinstance(exc, PlantError) else str(exc))
         return exit_codes.BAD_INPUT, None
     except Exception as exc:  # a crash before the first step: say why, keep a summary
         summary = {

@@ -78,7 +78,8 @@ class Initial(Section):
     course_deg: Float = spec_field(
         units.rad_to_deg(_IC.course_rad),
         "deg",
-        "initial heading, clockwise from north (the trim has no wind)",
+        "initial ground course, clockwise from north (the trim is flown in the air mass of the "
+        "steady wind: the heading follows from the wind triangle)",
         ge=-360.0,
         le=360.0,
     )

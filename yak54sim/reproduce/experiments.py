@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from core.constants import DEG_PER_RAD, G_MPS2
 from yak54sim.reproduce import metrics as mt
 from yak54sim.reproduce.bands import Claim
 
@@ -218,7 +219,7 @@ def chatter_ratio_detail(noisy: str, quiet: str, t_from: float) -> Callable:
 def roll_error(role: str, t_from: float) -> Callable:
     def f(L: Logs) -> float:
         w = mt.Window(t_from).select(L[role])
-        return float(np.mean(np.abs(w["true_phi_rad"] - w["phi_ref_rad"]))) * 180.0 / math.pi
+        return float(np.mean(np.abs(w["true_phi_rad"] - w["phi_ref_rad"]))) * DEG_PER_RAD
 
     return f
 
@@ -228,7 +229,7 @@ def tau(role: str = "main", t_step: float = 3.0) -> Callable:
 
 
 def max_diff(a: str, b: str, column: str, deg: bool = False) -> Callable:
-    k = 180.0 / math.pi if deg else 1.0
+    k = DEG_PER_RAD if deg else 1.0
     return lambda L: mt.max_difference(L[a], L[b], column) * k
 
 
@@ -282,7 +283,7 @@ def _sigma_p_parallel_bound() -> list[str]:
     from guidance.fosmc import SigmaPLaw
 
     p = SigmaPLaw.Params()
-    g = 9.81
+    g = G_MPS2
     sig0 = p.alpha2 * math.erf(p.beta2 * 200.0)
     sat0 = sig0 / (abs(sig0) + p.eps_p)
     lines = [
@@ -344,7 +345,7 @@ def _rta_turn_entry_bound() -> list[str]:
     from guidance.rta import RTALaw
 
     p = RTALaw.Params()
-    g = 9.81
+    g = G_MPS2
     out = []
     for v, r in ((37.0, 200.0), (37.0, 300.0), (33.0, 300.0)):
         rate = v / r

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from core.constants import G_MPS2
+from core.constants import DEG_PER_RAD, G_MPS2
 from yak54sim.reproduce import metrics as mt
 from yak54sim.reproduce.experiments import RunSpec
 
@@ -236,9 +236,7 @@ def _bank(df: pd.DataFrame | None) -> tuple[float, float]:
         return math.nan, math.nan
     phi = np.abs(df["true_phi_rad"].to_numpy())
     dt = float(np.median(np.diff(df["t_s"].to_numpy())))
-    return float(phi.max()) * 180.0 / math.pi, float(
-        np.sum(phi > math.radians(mt.PHI_MAX_DEG))
-    ) * dt
+    return float(phi.max()) * DEG_PER_RAD, float(np.sum(phi > math.radians(mt.PHI_MAX_DEG))) * dt
 
 
 def envelope_figures(
