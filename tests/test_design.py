@@ -337,3 +337,20 @@ def test_cli_scenario_turns(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     assert main(["--scenario", path, "--set", "guidance.params.phi_max_deg=90"]) == 2
     err = capsys.readouterr().err
     assert "guidance.params.phi_max_deg = 90: must be > 0 and < 90 (deg)" in err
+
+
+def test_check_design_json_is_the_same_report(capsys):
+    """--json prints the report as one JSON object with the same verdict and conditions."""
+    import json
+
+    from yak54sim.check_design import check
+    from yak54sim.check_design import main as cd_main
+
+    assert cd_main(["sigma_p", "--json"]) == 1  # k_p = 0.42 fails (3.18), as the text says
+    doc = json.loads(capsys.readouterr().out)
+    report = check("sigma_p")
+    assert doc["law"] == "sigma_p" and doc["passed"] is report.passed is False
+    assert [c["equation"] for c in doc["conditions"]] == [c.equation for c in report.conditions]
+    assert cd_main(["--scenario", "scenarios/loiter.yaml", "--json"]) in (0, 1)
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["turns"] and all("fits" in t for t in doc["turns"])

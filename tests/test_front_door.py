@@ -55,3 +55,18 @@ def test_run_scenario_and_yak54sim_run_write_the_same_bytes(tmp_path):
     ref = (a / "run.csv").read_bytes()
     assert (b / "run.csv").read_bytes() == ref
     assert (Path(str(b) + "m") / "run.csv").read_bytes() == ref
+
+
+def test_report_json_carries_the_figures_the_text_prints(capsys):
+    """``yak54sim report --json``: the same figures as the text, b(t,x) as (B.31)/(B.32)."""
+    import json
+
+    assert main(["report", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    for row in figures["roll_control_power"]:
+        assert row["b_per_s2"] == pytest.approx(row["thesis"], rel=1e-3)
+    assert [t["airspeed_mps"] for t in figures["trim"]] == [28.0, 30.0, 33.0, 35.0, 38.0]
+    from yak54sim.report import format_report
+
+    text = format_report(figures)
+    assert f"{figures['max_level_speed_mps']:.1f} m/s" in text

@@ -24,6 +24,9 @@ bad input (unknown law, unknown parameter, value out of range, unreadable scenar
 
 from __future__ import annotations
 
+import dataclasses
+import json
+import math
 import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -69,7 +72,26 @@ def parse_sets(items: Sequence[str]) -> dict[str, Any]:
     return out
 
 
-def _check_scenario(path: str, sets: Sequence[str], prog: str) -> int:
+def _plain(obj: Any) -> Any:
+    """A report as JSON-able data (non-finite floats as null)."""
+    if dataclasses.is_dataclass(obj):
+        out = {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        if isinstance(obj, DesignReport):
+            out["passed"] = obj.passed
+        return out
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def report_json(report: DesignReport) -> dict[str, Any]:
+    """``--json`` form of a design report: every bound, condition, range and discrepancy."""
+    return _plain(report)
+
+
+def _check_scenario(path: str, sets: Sequence[str], prog: str, as_json: bool = False) -> int:
     from sim.scenario import ScenarioError, load_scenario
 
     try:
@@ -78,33 +100,42 @@ def _check_scenario(path: str, sets: Sequence[str], prog: str) -> int:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return BAD_INPUT
     passed = True
+    doc: dict[str, Any] = {"scenario": path, "reports": [], "unchecked": [], "turns": []}
+    out = (lambda text: None) if as_json else print
     parts = (
         ("guidance law", scenario.guidance.law, scenario.guidance.params),
         ("roll autopilot", scenario.autopilot.roll.law, scenario.autopilot.roll.params),
     )
     for kind, name, params in parts:
         if not checkable(name):
-            print(f"{kind} {name!r}: no design conditions in the thesis (not checked)\n")
+            out(f"{kind} {name!r}: no design conditions in the thesis (not checked)\n")
+            doc["unchecked"].append(name)
             continue
         try:
             report = check(name, params)
         except DesignInputError as exc:
             print(f"{prog}: error: {path}: {exc}", file=sys.stderr)
             return BAD_INPUT
-        print(report.format() + "\n")
+        out(report.format() + "\n")
+        doc["reports"].append(report_json(report))
         passed = passed and report.passed
     turns = scenario.turns()
-    print(
+    out(
         "turns (bank = atan(V^2 / (g R)) at the largest steady ground speed: airspeed plus "
         "steady wind):"
     )
     if not turns:
-        print("  none (straight legs only)")
+        out("  none (straight legs only)")
     for turn in turns:
-        print(f"  {turn.describe()}  -> {'pass' if turn.fits else 'FAIL'}")
+        out(f"  {turn.describe()}  -> {'pass' if turn.fits else 'FAIL'}")
+        doc["turns"].append({**_plain(turn), "bank_rad": turn.bank_rad, "fits": turn.fits})
         passed = passed and turn.fits
-    for note in scenario.path_manager().notes:
-        print(f"note: mission: {note}")
+    doc["notes"] = list(scenario.path_manager().notes)
+    for note in doc["notes"]:
+        out(f"note: mission: {note}")
+    doc["passed"] = passed
+    if as_json:
+        print(json.dumps(doc, indent=2))
     return OK if passed else FAILED
 
 
@@ -131,6 +162,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim check-design")
         help="check the scenario's guidance law, roll autopilot and turns",
     )
     parser.add_argument("--list", action="store_true", help="list the laws and exit")
+    parser.add_argument("--json", action="store_true", help="print the report as one JSON object")
     args = parser.parse_args(argv)
     if args.list:
         for name in laws():
@@ -139,7 +171,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim check-design")
     if args.scenario is not None:
         if args.law:
             parser.error("give either LAW or --scenario FILE (the scenario names its laws)")
-        return _check_scenario(args.scenario, args.sets, prog)
+        return _check_scenario(args.scenario, args.sets, prog, args.json)
     if not args.law:
         parser.error("a LAW is required (or --scenario FILE, or --list)")
     try:
@@ -147,7 +179,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim check-design")
     except DesignInputError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return BAD_INPUT
-    print(report.format())
+    print(json.dumps(report_json(report), indent=2) if args.json else report.format())
     return OK if report.passed else FAILED
 
 

@@ -3,8 +3,10 @@ b(t,x), roll subsidence, climb rate, stall and maximum level speed), measured on
 
 from __future__ import annotations
 
+import json
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from core import thesis
 from sim.measure import measure_climb_rate, measure_roll_control_power, measure_roll_damping
@@ -45,62 +47,116 @@ def max_level_speed(
     return lo
 
 
-def report(plant: Plant | None = None) -> str:
-    """Text report of the model's derived figures."""
+TRIM_SPEEDS_MPS = (28.0, 30.0, 33.0, 35.0, 38.0)
+"""Airspeeds of the trim table (the thesis's 28-38 m/s envelope, (2.43))."""
+
+
+def figures(plant: Plant | None = None) -> dict[str, Any]:
+    """The model's derived figures, SI (what ``yak54sim report --json`` prints)."""
     plant = plant if plant is not None else Plant()
     ic = InitialConditions()
-    lines = []
     h = ic.home_alt_msl_m + ic.altitude_m
-    lines.append(
-        f"YAK-54 model: mass {plant.mass_kg:.2f} kg, S {plant.wing_area_m2:.3f} m^2, "
-        f"b {plant.span_m:.3f} m, Ixx {plant.ixx_kgm2:.4f} kg m^2, physics {plant.physics_hz} Hz"
-    )
-    lines.append(
-        f"Trim at {ic.altitude_m:.0f} m above a {ic.home_alt_msl_m:.0f} m MSL field "
-        f"(rho {isa_density(h):.4f} kg/m^3):"
-    )
-    lines.append(
-        "(surface and throttle columns are servo COMMANDS; positions are 0.1 deg closer to zero)"
-    )
-    lines.append(" V m/s  alpha deg  theta deg   phi deg  elev deg  ail deg  rud deg  thr    rpm")
-    for v in (28.0, 30.0, 33.0, 35.0, 38.0):
+    trims = []
+    for v in TRIM_SPEEDS_MPS:
         t = plant.reset(InitialConditions(airspeed_mps=v))
-        lines.append(
-            f" {v:5.1f}  {t.alpha_rad / DEG:9.3f}  {t.theta_rad / DEG:9.3f}  {t.phi_rad / DEG:8.3f}"
-            f"  {t.elevator_rad / DEG:8.3f}  {t.aileron_rad / DEG:7.3f}  {t.rudder_rad / DEG:7.3f}"
-            f"  {t.throttle:5.3f}  {t.rpm:5.0f}"
+        trims.append(
+            {
+                "airspeed_mps": v,
+                "alpha_rad": t.alpha_rad,
+                "theta_rad": t.theta_rad,
+                "phi_rad": t.phi_rad,
+                "elevator_cmd_rad": t.elevator_rad,
+                "aileron_cmd_rad": t.aileron_rad,
+                "rudder_cmd_rad": t.rudder_rad,
+                "throttle_cmd": t.throttle,
+                "rpm": t.rpm,
+            }
         )
-    for v, ref in (
-        (thesis.ROLL_V_MIN_MPS, thesis.K_S_B31),
-        (thesis.ROLL_V_MAX_MPS, thesis.K_S_B32),
-    ):
-        b = measure_roll_control_power(plant, v)
+    roll_power = [
+        {"airspeed_mps": v, "b_per_s2": measure_roll_control_power(plant, v), "thesis": ref}
+        for v, ref in (
+            (thesis.ROLL_V_MIN_MPS, thesis.K_S_B31),
+            (thesis.ROLL_V_MAX_MPS, thesis.K_S_B32),
+        )
+    ]
+    damping = [
+        {"airspeed_mps": v, "l_p_per_s": lp, "tau_s": -1.0 / lp}
+        for v in (30.0, 33.0, 37.0)
+        for lp in (measure_roll_damping(plant, v),)
+    ]
+    return {
+        "mass_kg": plant.mass_kg,
+        "wing_area_m2": plant.wing_area_m2,
+        "span_m": plant.span_m,
+        "ixx_kgm2": plant.ixx_kgm2,
+        "physics_hz": plant.physics_hz,
+        "altitude_m": ic.altitude_m,
+        "home_alt_msl_m": ic.home_alt_msl_m,
+        "density_kgpm3": isa_density(h),
+        "trim": trims,
+        "roll_control_power": roll_power,
+        "roll_damping": damping,
+        "climb_rate_full_throttle_30mps_mps": measure_climb_rate(plant, 30.0),
+        "stall_speed_mps": plant.stall_speed_at(h),
+        "cl_max": CL_MAX,
+        "alpha_stall_rad": ALPHA_STALL_RAD,
+        "max_level_speed_mps": max_level_speed(plant, ic),
+    }
+
+
+def format_report(f: dict[str, Any]) -> str:
+    """The figures of :func:`figures` as the text table ``yak54sim report`` prints."""
+    h = f["home_alt_msl_m"] + f["altitude_m"]
+    lines = [
+        f"YAK-54 model: mass {f['mass_kg']:.2f} kg, S {f['wing_area_m2']:.3f} m^2, "
+        f"b {f['span_m']:.3f} m, Ixx {f['ixx_kgm2']:.4f} kg m^2, physics {f['physics_hz']} Hz",
+        f"Trim at {f['altitude_m']:.0f} m above a {f['home_alt_msl_m']:.0f} m MSL field "
+        f"(rho {f['density_kgpm3']:.4f} kg/m^3):",
+        "(surface and throttle columns are servo COMMANDS; positions are 0.1 deg closer to zero)",
+        " V m/s  alpha deg  theta deg   phi deg  elev deg  ail deg  rud deg  thr    rpm",
+    ]
+    for t in f["trim"]:
         lines.append(
-            f"b(t,x) at {v:.0f} m/s: {b:.2f} rad/s^2/rad "
+            f" {t['airspeed_mps']:5.1f}  {t['alpha_rad'] / DEG:9.3f}  {t['theta_rad'] / DEG:9.3f}"
+            f"  {t['phi_rad'] / DEG:8.3f}  {t['elevator_cmd_rad'] / DEG:8.3f}"
+            f"  {t['aileron_cmd_rad'] / DEG:7.3f}  {t['rudder_cmd_rad'] / DEG:7.3f}"
+            f"  {t['throttle_cmd']:5.3f}  {t['rpm']:5.0f}"
+        )
+    for r in f["roll_control_power"]:
+        b, ref = r["b_per_s2"], r["thesis"]
+        lines.append(
+            f"b(t,x) at {r['airspeed_mps']:.0f} m/s: {b:.2f} rad/s^2/rad "
             f"(thesis {ref}, {100 * (b / ref - 1):+.2f} %)"
         )
-    for v in (30.0, 33.0, 37.0):
-        lp = measure_roll_damping(plant, v)
-        lines.append(f"roll subsidence at {v:.0f} m/s: L_p {lp:.2f} 1/s, tau {-1.0 / lp:.4f} s")
-    lines.append(
-        f"excess-power climb rate at full throttle, 30 m/s: "
-        f"{measure_climb_rate(plant, 30.0):.1f} m/s"
-    )
-    lines.append(
-        f"1-g stall speed at {h:.0f} m MSL: {plant.stall_speed_at(h):.2f} m/s "
-        f"(CL_max {CL_MAX}, alpha_stall {ALPHA_STALL_RAD / DEG:.1f} deg)"
-    )
-    lines.append(f"maximum level speed: {max_level_speed(plant, ic):.1f} m/s")
+    for d in f["roll_damping"]:
+        lines.append(
+            f"roll subsidence at {d['airspeed_mps']:.0f} m/s: L_p {d['l_p_per_s']:.2f} 1/s, "
+            f"tau {d['tau_s']:.4f} s"
+        )
+    lines += [
+        "excess-power climb rate at full throttle, 30 m/s: "
+        f"{f['climb_rate_full_throttle_30mps_mps']:.1f} m/s",
+        f"1-g stall speed at {h:.0f} m MSL: {f['stall_speed_mps']:.2f} m/s "
+        f"(CL_max {f['cl_max']}, alpha_stall {f['alpha_stall_rad'] / DEG:.1f} deg)",
+        f"maximum level speed: {f['max_level_speed_mps']:.1f} m/s",
+    ]
     return "\n".join(lines)
+
+
+def report(plant: Plant | None = None) -> str:
+    """Text report of the model's derived figures."""
+    return format_report(figures(plant))
 
 
 def main(argv: Sequence[str] | None = None, prog: str = "yak54sim report") -> int:
     """``yak54sim report [--physics-hz N]``; returns the exit code."""
     ap = subcommand_parser(prog, "Derived figures of the YAK-54 JSBSim model")
     ap.add_argument("--physics-hz", type=int, default=200, help="JSBSim rate (Hz)")
+    ap.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     args = ap.parse_args(argv)
     try:
-        print(report(Plant(physics_hz=args.physics_hz)))
+        f = figures(Plant(physics_hz=args.physics_hz))
+        print(json.dumps(f, indent=2) if args.json else format_report(f))
     except (PlantError, ValueError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return BAD_INPUT
