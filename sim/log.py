@@ -2,7 +2,7 @@
 
 The column table below is the single source of truth for ``run.csv``, for the loop's row
 builder (:func:`row_function`: each column names the record field it is filled from) and for
-``docs/log-format.md`` (generated with ``python -m sim.log --doc``). Every column is SI with the
+``docs/log-format.md`` (generated with ``yak54sim docs``). Every column is SI with the
 unit in its name; ``true_*`` columns are simulation truth, the rest is what the flight computer
 had (measurements, what each law saw and returned, commands). A flight log fills the same
 columns and leaves the ``true_*`` ones empty.
@@ -10,7 +10,6 @@ columns and leaves the ``true_*`` ones empty.
 
 from __future__ import annotations
 
-import argparse
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -425,7 +424,7 @@ def markdown_doc() -> str:
     lines = [
         "# Run log format (`run.csv`)",
         "",
-        "Generated from `sim/log.py` by `python -m sim.log --doc`; do not edit by hand.",
+        "Generated from `sim/log.py` by `yak54sim docs`; do not edit by hand.",
         "",
         "One row per control-loop step (50 Hz by default). Comma-separated, header row, SI units",
         "with the unit in the column name (`_m`, `_mps`, `_rad`, `_radps`, `_s`, `_1pm`); angles",
@@ -464,16 +463,3 @@ def markdown_doc() -> str:
             ]
         lines.append(f"| `{col.name}` | {col.unit} | {col.description} | `{col.source}` |")
     return "\n".join(lines) + "\n"
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="Run log layout")
-    parser.add_argument("--doc", action="store_true", help="print docs/log-format.md")
-    args = parser.parse_args(argv)
-    if args.doc:
-        print(markdown_doc(), end="")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -93,6 +93,6 @@ def test_log_format_doc_is_current():
     from pathlib import Path
 
     doc = Path(__file__).resolve().parents[1] / "docs" / "log-format.md"
-    assert doc.read_text() == markdown_doc(), "regenerate with: python -m sim.log --doc"
+    assert doc.read_text() == markdown_doc(), "regenerate with: yak54sim docs"
     for name in NAMES:
         assert f"`{name}`" in doc.read_text()
