@@ -27,21 +27,22 @@ DOC_PATH = Path(__file__).resolve().parents[2] / "docs" / "scenarios.md"
 """The generated key reference."""
 
 
-def _type_name(annotation: Any) -> str:
+def type_name(annotation: Any) -> str:
+    """A field annotation as the type column of a generated reference table."""
     origin = typing.get_origin(annotation)
     args = typing.get_args(annotation)
     if origin is Annotated:
-        return _type_name(args[0])
+        return type_name(args[0])
     if origin in (Union, types.UnionType):
-        names = [_type_name(a) for a in args if a is not type(None)]
+        names = [type_name(a) for a in args if a is not type(None)]
         opt = " (optional)" if type(None) in args else ""
-        return " | ".join(names) + opt
+        return " \\| ".join(names) + opt  # escaped: the text goes into a Markdown table
     if origin is Literal:
         return " \\| ".join(repr(a) for a in args)
     if origin is list:
-        return f"list of {_type_name(args[0])}"
+        return f"list of {type_name(args[0])}"
     if origin is tuple:
-        return "[" + ", ".join(_type_name(a) for a in args) + "]"
+        return "[" + ", ".join(type_name(a) for a in args) + "]"
     if origin is dict:
         return "mapping"
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
@@ -58,7 +59,8 @@ def _yaml_text(value: Any) -> str:
     return "`" + text.removesuffix("...").strip() + "`"
 
 
-def _default_text(info: Any) -> str:
+def default_text(info: Any) -> str:
+    """A pydantic field's default as the default column of a generated reference table."""
     if info.is_required():
         return "required"
     if info.default_factory is not None:
@@ -76,19 +78,19 @@ def _doc_rows(model: type[BaseModel], prefix: str, seen: dict[type, str]) -> lis
     for name, info in fields_by_key(model).items():
         path = f"{prefix}{name}"
         extra = info.json_schema_extra if isinstance(info.json_schema_extra, dict) else {}
-        typ = extra.get("type") or _type_name(info.annotation)
+        typ = extra.get("type") or type_name(info.annotation)
         sub = unwrap_model(info.annotation)
         is_list = typing.get_origin(info.annotation) is list
         desc = (info.description or "").replace("|", "\\|")
         if sub is not None and sub in seen:
             rows.append(
-                f"| `{path}` | {typ} | {_default_text(info)} | - | - | {desc}; keys as under "
+                f"| `{path}` | {typ} | {default_text(info)} | - | - | {desc}; keys as under "
                 f"`{seen[sub]}` |"
             )
             continue
         rng = extra.get("range") or range_text(constraints(info)) or "-"
         rows.append(
-            f"| `{path}` | {typ} | {_default_text(info)} | {extra.get('unit', '-')} | "
+            f"| `{path}` | {typ} | {default_text(info)} | {extra.get('unit', '-')} | "
             f"{rng.replace('|', chr(92) + '|')} | {desc} |"
         )
         if sub is not None:

@@ -7,13 +7,12 @@ from __future__ import annotations
 
 import inspect
 import re
-import types
-import typing
 from typing import Any
 
 from pydantic import BaseModel
-from pydantic_core import PydanticUndefined
 
+from sim.scenario.docs import default_text, type_name
+from sim.scenario.errors import constraints, range_text
 from yak54sim.sweep import samplers, seeding, store
 from yak54sim.sweep.distributions import CLASSES
 from yak54sim.sweep.sweepfile import Compare, KeepLogs, SweepFile
@@ -23,51 +22,14 @@ def _esc(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def _type(annotation: Any) -> str:
-    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
-    if origin is typing.Annotated:
-        return _type(args[0])
-    if origin in (typing.Union, types.UnionType):
-        names = [_type(a) for a in args if a is not type(None)]
-        return " \\| ".join(names) + (" (optional)" if type(None) in args else "")
-    if origin is typing.Literal:
-        return " \\| ".join(f"`{a}`" for a in args)
-    if origin is list:
-        return f"list of {_type(args[0])}"
-    if origin is tuple:
-        return "[" + ", ".join(_type(a) for a in args) + "]"
-    if origin is dict or (isinstance(annotation, type) and issubclass(annotation, BaseModel)):
-        return "mapping"
-    if annotation is Any:
-        return "any"
-    return getattr(annotation, "__name__", str(annotation))
-
-
-def _default(info: Any) -> str:
-    if info.is_required():
-        return "required"
-    if info.default_factory is not None:
-        value = info.default_factory()
-        if isinstance(value, BaseModel):
-            return "(mapping)"
-        return f"`{value!r}`"
-    if info.default is PydanticUndefined:
-        return "required"
-    return f"`{info.default!r}`" if info.default is not None else "none"
-
-
 def _range(info: Any) -> str:
-    parts = []
+    parts = [range_text(constraints(info))]
     for m in info.metadata:
-        for attr, sym in (("ge", ">="), ("gt", ">"), ("le", "<="), ("lt", "<")):
-            v = getattr(m, attr, None)
-            if v is not None:
-                parts.append(f"{sym} {v}")
         if getattr(m, "pattern", None):
             parts.append(f"`{m.pattern}`")
         if getattr(m, "min_length", None):
             parts.append(f"at least {m.min_length}")
-    return ", ".join(parts) or "-"
+    return ", ".join(p for p in parts if p) or "-"
 
 
 def _rows(model: type[BaseModel], prefix: str = "", skip: tuple[str, ...] = ()) -> list[str]:
@@ -77,8 +39,8 @@ def _rows(model: type[BaseModel], prefix: str = "", skip: tuple[str, ...] = ()) 
         if key in skip:
             continue
         rows.append(
-            f"| `{prefix}{key}` | {_type(info.annotation)} | {_default(info)} | {_range(info)} "
-            f"| {_esc(_prose(info.description or ''))} |"
+            f"| `{prefix}{key}` | {type_name(info.annotation)} | {default_text(info)} "
+            f"| {_range(info)} | {_esc(_prose(info.description or ''))} |"
         )
     return rows
 
