@@ -26,7 +26,14 @@ import yaml
 import sim.log
 from yak54sim import exit_codes
 from yak54sim.run import main
-from yak54sim.runfolder import RunFolder, RunFolderError, check_name, is_run_folder
+from yak54sim.runfolder import (
+    RunFolder,
+    RunFolderError,
+    atomic_write,
+    atomic_write_text,
+    check_name,
+    is_run_folder,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 LOITER = ROOT / "scenarios" / "loiter.yaml"
@@ -309,3 +316,22 @@ def test_a_rerun_without_out_takes_the_next_free_name(tmp_path, capsys):
     assert (tmp_path / "loiter-3" / "notes.txt").read_text() == "not a run"
     assert main([*args, "--seed", "7", "--force"]) == 0  # --force replaces the named folder
     assert _consistent(tmp_path / "loiter")["seed"] == 7
+
+
+def test_atomic_write_replaces_whole_or_not_at_all(tmp_path):
+    """A single file written through a temporary sibling: the new text once written; a writer
+    that fails leaves the old file and no temporary file behind."""
+    path = tmp_path / "results.json"
+    atomic_write_text(path, "old\n")
+
+    def half(tmp: Path) -> None:
+        tmp.write_text("half", encoding="utf-8")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    with pytest.raises(OSError):
+        atomic_write(path, half)
+    assert path.read_text(encoding="utf-8") == "old\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results.json"]
+    atomic_write_text(path, "new\n")
+    assert path.read_text(encoding="utf-8") == "new\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results.json"]

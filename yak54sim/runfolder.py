@@ -19,6 +19,10 @@ A run folder holds one run: ``run.csv``, the resolved ``scenario.yaml``, the fig
 * The temporary folder is made before flying, so a read-only or missing parent is found at
   once, not after the whole run. Permission and disk-full errors become one
   :class:`RunFolderError` naming the path, with :data:`~yak54sim.exit_codes.OUTPUT_ERROR`.
+
+Single files outside a run folder (a sweep's parts and tables, a report's ``results.json``, a
+flight-log CSV) are written with :func:`atomic_write`: through a temporary sibling and a
+rename, so a reader sees the old file or the new one, never half of one.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ import fcntl
 import json
 import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -76,6 +81,32 @@ def _io_message(exc: OSError, path: Path, doing: str) -> str:
     else:
         why = exc.strerror or str(exc)
     return f"cannot {doing} {path}: {why}"
+
+
+def atomic_write(path: Path, writer: Callable[[Path], object]) -> Path:
+    """Call ``writer(tmp)`` for the hidden sibling ``.<name>.<pid>.part`` of ``path``, then rename
+    it onto ``path`` (atomic on POSIX). If ``writer`` or the rename fails, the temporary file is
+    removed and the error raised; ``path`` is left as it was. Returns ``path``."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.part")
+    try:
+        writer(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+    return path
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary sibling and a rename."""
+    return atomic_write(path, lambda tmp: tmp.write_bytes(data))
+
+
+def atomic_write_text(path: Path, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` through a temporary sibling and a rename."""
+    return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
 def _exchange(a: Path, b: Path) -> bool:

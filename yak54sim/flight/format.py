@@ -20,6 +20,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from yak54sim.runfolder import atomic_write, atomic_write_text
+
 SCHEMA = "yak54sim-flight-log"
 SCHEMA_VERSION = 1
 
@@ -237,9 +239,7 @@ def read_sidecar(path: Path) -> Sidecar:
 
 def write_sidecar(sidecar: Sidecar, path: Path) -> None:
     """Write a sidecar atomically."""
-    tmp = Path(path).with_name(Path(path).name + ".part")
-    tmp.write_text(sidecar.to_json(), encoding="utf-8")
-    tmp.replace(path)
+    atomic_write_text(Path(path), sidecar.to_json())
 
 
 # ---- generated page -------------------------------------------------------------------------
@@ -345,7 +345,9 @@ def write_flight_csv(frame: Any, csv_path: Path, sidecar: Sidecar) -> None:
             out[name] = out[name].astype("int64")
         else:
             out[name] = out[name].astype("Int64")
-    tmp = csv_path.with_name(csv_path.name + ".part")
-    out.to_csv(tmp, index=False, float_format=FLOAT_FORMAT, na_rep="")
-    write_sidecar(sidecar, sidecar_path(csv_path))
-    tmp.replace(csv_path)
+
+    def write(tmp: Path) -> None:  # the sidecar goes in place before the CSV is renamed
+        out.to_csv(tmp, index=False, float_format=FLOAT_FORMAT, na_rep="")
+        write_sidecar(sidecar, sidecar_path(csv_path))
+
+    atomic_write(csv_path, write)

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import FAILED, OK, OUTPUT_ERROR
+from yak54sim.runfolder import atomic_write_text
 
 
 def main(argv: Sequence[str] | None = None, prog: str = "yak54sim reproduce") -> int:
@@ -62,21 +63,14 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim reproduce") ->
     try:
         # the rows first: they survive a failure while the figures are drawn
         args.out.mkdir(parents=True, exist_ok=True)
-        tmp = args.out / "results.json.part"
-        tmp.write_text(json.dumps(report.experiment_rows(res), indent=1) + "\n", encoding="utf-8")
-        tmp.replace(args.out / "results.json")
+        rows = json.dumps(report.experiment_rows(res), indent=1) + "\n"
+        atomic_write_text(args.out / "results.json", rows)
         full, doc = report.build(res, started)
         md, page = full.write(args.out)
         if args.docs:
             root = readme.ROOT
-            val = root / readme.VALIDATION
-            tmp = val.with_name(val.name + ".part")
-            tmp.write_text(doc.markdown(), encoding="utf-8")
-            tmp.replace(val)
-            text = readme.readme_text(root)
-            tmp = root / "README.md.part"
-            tmp.write_text(text, encoding="utf-8")
-            tmp.replace(root / "README.md")
+            atomic_write_text(root / readme.VALIDATION, doc.markdown())
+            atomic_write_text(root / "README.md", readme.readme_text(root))
     except OSError as exc:
         print(
             f"{prog}: error: cannot write {exc.filename or args.out}: {exc.strerror}",

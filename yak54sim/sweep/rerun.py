@@ -15,7 +15,8 @@ from pathlib import Path
 
 from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, OUTPUT_ERROR
-from yak54sim.sweep.store import PLAN, atomic_write_text, read_plan
+from yak54sim.runfolder import atomic_write_text
+from yak54sim.sweep.store import PLAN, read_plan
 
 
 def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep-rerun") -> int:

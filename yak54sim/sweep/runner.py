@@ -15,6 +15,7 @@ from typing import Any
 
 import pandas as pd
 
+from yak54sim.runfolder import atomic_write_text
 from yak54sim.sweep import plan as plan_mod
 from yak54sim.sweep import retention, store
 from yak54sim.sweep.pool import map_runs
@@ -129,7 +130,7 @@ def prepare(
     out.mkdir(parents=True, exist_ok=True)
     (out / store.PARTS).mkdir(exist_ok=True)
     (out / store.LOGS).mkdir(exist_ok=True)
-    store.atomic_write_text(out / store.SWEEP_COPY, sweep.text)
+    atomic_write_text(out / store.SWEEP_COPY, sweep.text)
     store.write_plan(out, plan)
     store.write_meta(out, meta)
     return set()

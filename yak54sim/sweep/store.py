@@ -29,6 +29,7 @@ from typing import Any
 
 import pandas as pd
 
+from yak54sim.runfolder import atomic_write, atomic_write_text
 from yak54sim.sweep.plan import FIXED_COLUMNS, vary_columns
 from yak54sim.sweep.pool import RunOutcome
 
@@ -76,17 +77,6 @@ def metric_names() -> list[str]:
     return [f.name for f in dataclasses.fields(Metrics) if f.type in ("float", "int", float, int)]
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary sibling and a rename."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.part")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))
-
-
 def _json_float(v: Any) -> Any:
     if isinstance(v, float) and not math.isfinite(v):
         return None
@@ -130,9 +120,7 @@ def done_keys(out: Path) -> set[str]:
 
 
 def write_plan(out: Path, plan: pd.DataFrame) -> None:
-    tmp = out / f".{PLAN}.part"
-    plan.to_parquet(tmp, index=False)
-    os.replace(tmp, out / PLAN)
+    atomic_write(out / PLAN, lambda tmp: plan.to_parquet(tmp, index=False))
 
 
 def read_plan(out: Path) -> pd.DataFrame:
@@ -181,9 +169,7 @@ def compact(out: Path, plan: pd.DataFrame | None = None) -> pd.DataFrame:
     """Rewrite ``results.parquet`` and ``results.csv`` from the parts; returns the table."""
     plan = read_plan(out) if plan is None else plan
     frame = results_frame(plan, read_parts(out), out)
-    tmp = out / f".{RESULTS}.part"
-    frame.to_parquet(tmp, index=False)
-    os.replace(tmp, out / RESULTS)
+    atomic_write(out / RESULTS, lambda tmp: frame.to_parquet(tmp, index=False))
     atomic_write_text(out / RESULTS_CSV, frame.to_csv(index=False))
     return frame
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from yak54sim.arguments import subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, FAILED, OK, OUTPUT_ERROR
 from yak54sim.flight.cli import error, print_json, warn
+from yak54sim.runfolder import atomic_write, atomic_write_text
 
 
 def main(argv: Sequence[str] | None = None, prog: str = "yak54sim estimate-wind") -> int:
@@ -59,11 +60,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim estimate-wind"
         try:
             args.out.mkdir(parents=True, exist_ok=True)
             fig = plot_ground_speed(log, est, title=f"{args.log.name}: ground speed vs course")
-            tmp = args.out / "wind.png.part"
-            fig.savefig(tmp, format="png", dpi=110)
-            tmp.replace(args.out / "wind.png")
-            (args.out / "wind.json.part").write_text(json.dumps(est.as_dict(), indent=2) + "\n")
-            (args.out / "wind.json.part").replace(args.out / "wind.json")
+            atomic_write(args.out / "wind.png", lambda p: fig.savefig(p, format="png", dpi=110))
+            atomic_write_text(args.out / "wind.json", json.dumps(est.as_dict(), indent=2) + "\n")
         except OSError as exc:
             error(prog, f"cannot write into {args.out}: {exc.strerror or exc}")
             return OUTPUT_ERROR
