@@ -20,6 +20,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from sim.log import FLOAT_FORMAT  # the CSV float format of the simulator's run.csv
 from yak54sim.runfolder import atomic_write, atomic_write_text
 
 SCHEMA = "yak54sim-flight-log"
@@ -327,10 +328,6 @@ def markdown_doc() -> str:
         "",
     ]
     return "\n".join(lines)
-
-
-FLOAT_FORMAT = "%.10g"
-"""CSV float format, the same as the simulator's run.csv."""
 
 
 def write_flight_csv(frame: Any, csv_path: Path, sidecar: Sidecar) -> None:
