@@ -227,10 +227,9 @@ def test_open_loop_replay_reproduces_a_simulated_log(tmp_path):
     from sim.scenario import load_scenario, perturb
     from yak54sim.flight import format as fmt
     from yak54sim.flight.reader import read_flight_log
-    from yak54sim.flight.replay import LoggedCommands, replay_open_loop, replay_supported
+    from yak54sim.flight.replay import LoggedCommands, replay_open_loop
     from yak54sim.flight.simlog import flight_frame, flight_sidecar
 
-    assert replay_supported()
     s = perturb(load_scenario(LOITER), {"duration_s": 60.0})
     ref = run(s, seed=3)
     fmt.write_flight_csv(flight_frame(ref.log), tmp_path / "f.csv", flight_sidecar(s, 3))

@@ -34,7 +34,6 @@ from yak54sim.flight.replay import (
     fly_closed_loop,
     path_columns,
     replay_open_loop,
-    replay_supported,
     scenario_from_flight,
 )
 from yak54sim.flight.wind import WindEstimate, WindRefused, estimate_wind
@@ -272,24 +271,19 @@ def compare_flight(
         if res.status != "completed":
             notes.append(f"closed-loop run {res.status}: {res.reason}")
         if replay:
-            if replay_supported():
-                rep_scenario = scenario
-                if replay_s > 0.0 and replay_s < scenario.duration_s:
-                    from sim.scenario import perturb
+            rep_scenario = scenario
+            if replay_s > 0.0 and replay_s < scenario.duration_s:
+                from sim.scenario import perturb
 
-                    rep_scenario = perturb(scenario, {"duration_s": replay_s})
-                rep = replay_open_loop(rep_scenario, flight, t_auto, seed=seed)
-                sims.append(
-                    SimSide(
-                        REPLAY, rep.log, 0.0, ((0, len(rep.log)),), rep.status, rep.reason, rep.seed
-                    )
+                rep_scenario = perturb(scenario, {"duration_s": replay_s})
+            rep = replay_open_loop(rep_scenario, flight, t_auto, seed=seed)
+            sims.append(
+                SimSide(
+                    REPLAY, rep.log, 0.0, ((0, len(rep.log)),), rep.status, rep.reason, rep.seed
                 )
-                if rep.status != "completed":
-                    notes.append(f"open-loop replay {rep.status}: {rep.reason}")
-            else:
-                notes.append(
-                    "open-loop replay not run: this simulator's sim.loop.run takes no commands="
-                )
+            )
+            if rep.status != "completed":
+                notes.append(f"open-loop replay {rep.status}: {rep.reason}")
 
     tracks = {FLIGHT: align.make_track(flight_frame, t_auto, flight.segments(), axis)}
     for s in sims:

@@ -18,7 +18,6 @@ open-loop replay of the logged surface commands.
 
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -217,13 +216,6 @@ class LoggedCommands:
     """The name ``sim.loop.CommandSource`` calls."""
 
 
-def replay_supported() -> bool:
-    """True when ``sim.loop.run`` takes ``commands=`` (the open-loop replay)."""
-    from sim.loop import run
-
-    return "commands" in inspect.signature(run).parameters
-
-
 def fly_closed_loop(scenario: Any, seed: int | None = None) -> Any:
     """``sim.loop.run(scenario, seed)``: the closed loop with the scenario's law."""
     from sim.loop import run
@@ -237,11 +229,6 @@ def replay_open_loop(
     """The open-loop replay (see the module text) through ``sim.loop.run(..., commands=)``."""
     from sim.loop import run
 
-    if not replay_supported():
-        raise ReplayError(
-            "this simulator's sim.loop.run takes no commands= argument: the open-loop replay "
-            "is not available"
-        )
     n = int(round(scenario.duration_s * scenario.rates.control_hz))
     cmds = LoggedCommands(log, t_start_s, scenario.rates.control_hz, n)
     return run(scenario, seed=seed, commands=cmds)

@@ -80,18 +80,14 @@ def design_verdict(law: str, overrides: Mapping[str, Any] | None = None) -> Desi
 
 
 def autopilot_verdict(name: str, overrides: Mapping[str, Any] | None = None) -> DesignVerdict:
-    """The roll autopilot's conditions (the sta check), through the checker's public function:
-    ``autopilot.design.check`` where the checker has moved it, else ``guidance.design.check``."""
+    """``autopilot.design.check(name, overrides)`` (the sta conditions) as a verdict; an
+    autopilot without conditions gets ``passed=None`` and the checker's message."""
+    from autopilot.design import check
+
     try:
-        from autopilot import design as ap_design  # type: ignore[attr-defined]
-    except ImportError:
-        ap_design = None
-    if ap_design is not None and hasattr(ap_design, "check"):
-        try:
-            return _from_report(name, ap_design.check(name, dict(overrides or {})))
-        except (KeyError, ValueError) as exc:
-            return DesignVerdict(name, None, (), str(exc))
-    return design_verdict(name, overrides)
+        return _from_report(name, check(name, dict(overrides or {})))
+    except (KeyError, ValueError) as exc:
+        return DesignVerdict(name, None, (), str(exc))
 
 
 # --------------------------------------------------------------------------------------------

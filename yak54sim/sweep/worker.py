@@ -3,8 +3,8 @@
 single run; there is no second copy of the loop).
 
 A worker process keeps what it can build once: the imports, the modules named in ``preload``
-(user laws registering themselves) and, when the core provides it, a ``sim.context.RunContext``
-handed to every ``run(..., context=ctx)`` (the model and trims reused only where that is exactly
+(user laws registering themselves) and a ``sim.context.RunContext`` handed to every
+``run(..., context=ctx)`` (the model and trims reused only where that is exactly
 the same computation). JSBSim's ``FGFDMExec`` cannot be pickled, so nothing of the plant crosses a
 process boundary: a job is plain text (the resolved scenario YAML) and a seed.
 """
@@ -12,7 +12,6 @@ process boundary: a job is plain text (the resolved scenario YAML) and a seed.
 from __future__ import annotations
 
 import importlib
-import inspect
 import math
 import threading
 import time
@@ -26,10 +25,6 @@ _LOCAL = threading.local()
 _PRELOADED: set[str] = set()
 
 
-class RunTimeout(BaseException):  # noqa: N818 - derives BaseException so run() cannot swallow it
-    """Raised from the progress hook when a run passes its wall-clock budget."""
-
-
 def preload(modules: Sequence[str]) -> None:
     """Import each module once per process (user laws register themselves on import)."""
     for name in modules:
@@ -39,23 +34,13 @@ def preload(modules: Sequence[str]) -> None:
 
 
 def run_context() -> Any:
-    """This thread's long-lived ``sim.context.RunContext``, or None while the core has none."""
+    """This thread's long-lived ``sim.context.RunContext`` (made on first use)."""
     ctx = getattr(_LOCAL, "context", None)
     if ctx is None:
-        try:
-            from sim.context import RunContext
-        except ImportError:
-            ctx = False
-        else:
-            ctx = RunContext()
-        _LOCAL.context = ctx
-    return ctx or None
+        from sim.context import RunContext
 
-
-def _accepts(name: str) -> bool:
-    from sim.loop import run
-
-    return name in inspect.signature(run).parameters
+        ctx = _LOCAL.context = RunContext()
+    return ctx
 
 
 def _clean_metrics(metrics: dict[str, Any]) -> dict[str, float]:
@@ -76,7 +61,7 @@ def execute(job: RunJob, timeout_s: float | None = None) -> RunOutcome:
     Status: ``completed``, ``diverged`` or ``crashed`` as ``run()`` says; ``crashed`` also for a
     scenario the worker cannot build (reason and traceback in ``error``); ``timeout`` when the
     run passed ``timeout_s`` seconds of wall clock (checked every loop step through
-    ``run(stop=...)``, or every simulated second where ``run`` has no ``stop``).
+    ``run(stop=...)``).
     """
     import yaml
 
@@ -86,22 +71,13 @@ def execute(job: RunJob, timeout_s: float | None = None) -> RunOutcome:
     t0 = time.perf_counter()
     try:
         scenario = scenario_from_dict(yaml.safe_load(job.scenario_yaml), f"sweep job {job.key}")
-        kwargs: dict[str, Any] = {}
-        ctx = run_context()
-        if ctx is not None and _accepts("context"):
-            kwargs["context"] = ctx
+        stop = None
         if timeout_s is not None:
             deadline = t0 + timeout_s
-            if _accepts("stop"):  # asked every loop step; the run ends "interrupted"
-                kwargs["stop"] = lambda: time.perf_counter() > deadline
-            else:
-
-                def progress(k: int, n: int) -> None:
-                    if time.perf_counter() > deadline:
-                        raise RunTimeout(f"wall-clock timeout {timeout_s:g} s")
-
-                kwargs["progress"] = progress
-        result = run(scenario, seed=job.seed, duration_s=job.duration_s, **kwargs)
+            stop = lambda: time.perf_counter() > deadline  # noqa: E731 - asked every loop step
+        result = run(
+            scenario, seed=job.seed, duration_s=job.duration_s, stop=stop, context=run_context()
+        )
         if result.status == "interrupted":
             return RunOutcome(
                 job.key,
@@ -112,8 +88,6 @@ def execute(job: RunJob, timeout_s: float | None = None) -> RunOutcome:
                 result.log if job.keep_log else None,
                 None,
             )
-    except RunTimeout as exc:
-        return RunOutcome(job.key, "timeout", str(exc), {}, time.perf_counter() - t0, None, None)
     except Exception as exc:  # a defect or a refused scenario: recorded, the sweep goes on
         return RunOutcome(
             job.key,
@@ -137,7 +111,7 @@ def execute(job: RunJob, timeout_s: float | None = None) -> RunOutcome:
 
 def execute_in_thread(job: RunJob, timeout_s: float | None, modules: Sequence[str]) -> RunOutcome:
     """:func:`execute` for a Dask task: preload, then a hard wall-clock limit on top of the
-    per-second check (a step that never returns is abandoned in its thread and recorded as a
+    per-step check (a step that never returns is abandoned in its thread and recorded as a
     timeout; that Dask worker keeps one stuck thread until it is restarted)."""
     preload(modules)
     if timeout_s is None:
