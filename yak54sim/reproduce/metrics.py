@@ -20,6 +20,7 @@ import pandas as pd
 
 from core.constants import DEG_PER_RAD
 from reduced.lateral_model import fit_first_order_tau
+from sim.metrics import time_to_stay_within
 
 CAPTURE_M = 10.0
 """Capture threshold (m): the thesis's flight-performance target |y| <= 10 m (section 4.2.3)."""
@@ -259,12 +260,7 @@ def max_difference(a: pd.DataFrame, b: pd.DataFrame, column: str) -> float:
 
 
 def captures(df: pd.DataFrame) -> tuple[bool, float]:
-    """(captured, time s) of an orbit capture on the true |y| (see DEFINITIONS)."""
-    t = df["t_s"].to_numpy()
-    y = np.abs(df["true_y_m"].to_numpy())
-    outside = np.flatnonzero(~(y < CAPTURE_M))
-    if outside.size == 0:
-        return True, float(t[0])
-    if outside[-1] == len(t) - 1:
-        return False, math.nan
-    return True, float(t[outside[-1] + 1])
+    """(captured, time s) of an orbit capture on the true |y| (see DEFINITIONS): the time after
+    which |y| < CAPTURE_M holds to the end (``sim.metrics.time_to_stay_within``)."""
+    t_cap = time_to_stay_within(df["t_s"].to_numpy(), df["true_y_m"].to_numpy(), CAPTURE_M)
+    return not math.isnan(t_cap), t_cap
