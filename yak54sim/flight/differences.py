@@ -79,19 +79,26 @@ class Differences:
     segments: tuple[SegmentDiff, ...]
 
 
-def _nanstat(x: np.ndarray) -> tuple[float, float]:
-    ok = np.isfinite(x)
-    if not ok.any():
-        return math.nan, math.nan
-    return float(np.max(np.abs(x[ok]))), math.sqrt(float(np.mean(x[ok] ** 2)))
+def finite_mean(x: np.ndarray) -> float:
+    """Mean of the finite values of ``x`` (NaN where there are none)."""
+    x = x[np.isfinite(x)]
+    return float(np.mean(x)) if x.size else math.nan
+
+
+def finite_rms(x: np.ndarray) -> float:
+    """Root mean square of the finite values of ``x`` (NaN where there are none)."""
+    x = x[np.isfinite(x)]
+    return math.sqrt(float(np.mean(x**2))) if x.size else math.nan
+
+
+def finite_max_abs(x: np.ndarray) -> float:
+    """Largest |value| among the finite values of ``x`` (NaN where there are none)."""
+    x = x[np.isfinite(x)]
+    return float(np.max(np.abs(x))) if x.size else math.nan
 
 
 def _cross_track(y: np.ndarray) -> CrossTrack:
-    ok = np.isfinite(y)
-    if not ok.any():
-        return CrossTrack(math.nan, math.nan, math.nan)
-    v = y[ok]
-    return CrossTrack(float(v.mean()), math.sqrt(float(np.mean(v**2))), float(np.abs(v).max()))
+    return CrossTrack(finite_mean(y), finite_rms(y), finite_max_abs(y))
 
 
 def difference(q: Quantity, ref: np.ndarray, other: np.ndarray) -> np.ndarray:
@@ -113,7 +120,7 @@ def _span(
     max_abs, rms = {}, {}
     for q in QUANTITIES:
         d = difference(q, logs[ref][q.column][sl], logs[other][q.column][sl])
-        max_abs[q.name], rms[q.name] = _nanstat(d)
+        max_abs[q.name], rms[q.name] = finite_max_abs(d), finite_rms(d)
     both = np.isfinite(logs[ref]["y_m"][sl]) & np.isfinite(logs[other]["y_m"][sl])
     g = grid[sl]
     return SegmentDiff(

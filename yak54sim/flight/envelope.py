@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from core.constants import DEG_PER_RAD
+from yak54sim.flight.differences import finite_max_abs, finite_mean, finite_rms
 from yak54sim.flight.wind import WindEstimate
 
 IC_STD: Mapping[str, float] = {
@@ -43,28 +44,13 @@ BAND = (5.0, 95.0)
 """Percentiles of the y(t) band."""
 
 
-def _rms(x: np.ndarray) -> float:
-    x = x[np.isfinite(x)]
-    return math.sqrt(float(np.mean(x**2))) if x.size else math.nan
-
-
-def _max_abs(x: np.ndarray) -> float:
-    x = x[np.isfinite(x)]
-    return float(np.max(np.abs(x))) if x.size else math.nan
-
-
-def _mean(x: np.ndarray) -> float:
-    x = x[np.isfinite(x)]
-    return float(np.mean(x)) if x.size else math.nan
-
-
 METRICS: Mapping[str, tuple[str, str, Callable[[np.ndarray], float], float]] = {
-    "y_mean_m": ("y_m", "m", _mean, 1.0),
-    "y_rms_m": ("y_m", "m", _rms, 1.0),
-    "y_max_abs_m": ("y_m", "m", _max_abs, 1.0),
-    "chi_e_rms_deg": ("chi_e_rad", "deg", _rms, DEG_PER_RAD),
-    "phi_ref_max_abs_deg": ("phi_ref_rad", "deg", _max_abs, DEG_PER_RAD),
-    "delta_a_rms_deg": ("delta_a_cmd_rad", "deg", _rms, DEG_PER_RAD),
+    "y_mean_m": ("y_m", "m", finite_mean, 1.0),
+    "y_rms_m": ("y_m", "m", finite_rms, 1.0),
+    "y_max_abs_m": ("y_m", "m", finite_max_abs, 1.0),
+    "chi_e_rms_deg": ("chi_e_rad", "deg", finite_rms, DEG_PER_RAD),
+    "phi_ref_max_abs_deg": ("phi_ref_rad", "deg", finite_max_abs, DEG_PER_RAD),
+    "delta_a_rms_deg": ("delta_a_cmd_rad", "deg", finite_rms, DEG_PER_RAD),
 }
 """name -> (column, unit, statistic, factor to the unit), over the compared span."""
 
