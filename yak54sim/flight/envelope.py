@@ -30,7 +30,7 @@ import pandas as pd
 
 from core.constants import DEG_PER_RAD
 from yak54sim.flight.differences import finite_max_abs, finite_mean, finite_rms
-from yak54sim.flight.wind import WindEstimate
+from yak54sim.flight.wind import WindEstimate, wind_from_deg
 
 IC_STD: Mapping[str, float] = {
     "initial.north_m": 2.0,
@@ -108,7 +108,7 @@ def draw_scenarios(
                 [wind.wind_n_mps, wind.wind_e_mps], np.array(wind.covariance_ne)
             )
             changes["wind.speed_mps"] = float(min(math.hypot(wn, we), 30.0))
-            changes["wind.from_deg"] = math.degrees(math.atan2(-we, -wn)) % 360.0
+            changes["wind.from_deg"] = wind_from_deg(wn, we)
         base = {
             "initial.north_m": scenario.initial.north_m,
             "initial.east_m": scenario.initial.east_m,

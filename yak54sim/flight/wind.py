@@ -121,7 +121,9 @@ def integrated_autocorrelation(x: np.ndarray, max_lag: int | None = None) -> flo
     return max(tau, 1.0)
 
 
-def _from_deg(wn: float, we: float) -> float:
+def wind_from_deg(wn: float, we: float) -> float:
+    """The direction (deg, 0-360) a wind of north/east components ``wn``, ``we`` (m/s, the
+    vector the air moves TO) blows FROM: the inverse of ``sim.wind.from_to_ned``."""
     return math.degrees(math.atan2(-we, -wn)) % 360.0
 
 
@@ -235,7 +237,7 @@ def fit_circle(s: WindSamples) -> WindEstimate:
     sp_std, dir_std = _polar_std(wn, we, cov)
     return WindEstimate(
         speed_mps=math.hypot(wn, we),
-        from_deg=_from_deg(wn, we),
+        from_deg=wind_from_deg(wn, we),
         speed_std_mps=sp_std,
         from_std_deg=dir_std,
         wind_n_mps=wn,
@@ -272,7 +274,7 @@ def wind_triangle(s: WindSamples) -> WindEstimate:
     resid = np.hypot(wn_i - wn, we_i - we)
     return WindEstimate(
         speed_mps=math.hypot(wn, we),
-        from_deg=_from_deg(wn, we),
+        from_deg=wind_from_deg(wn, we),
         speed_std_mps=sp_std,
         from_std_deg=dir_std,
         wind_n_mps=wn,
