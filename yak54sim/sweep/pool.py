@@ -4,7 +4,7 @@ through the same worker function (:func:`yak54sim.sweep.worker.execute`, i.e. ``
 
 Local (default): ``workers`` spawn-context processes (all cores by default), each importing the
 simulator once and flying one job at a time. A job that passes ``timeout_s`` of wall clock is
-stopped (checked every simulated second inside the run, and the worker process is killed if the
+stopped (checked every loop step inside the run, ``run(stop=...)``, and the worker is killed if the
 run does not get there within a grace period); a worker process that dies (a segfault, the OOM
 killer) has its job recorded as ``crashed`` with the exit code, and a fresh worker takes its
 place. Nothing a worker does stops the other jobs.
