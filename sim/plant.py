@@ -103,7 +103,8 @@ class InitialConditions:
     """Altitude above home ground (m)."""
     airspeed_mps: float = 33.0
     course_rad: float = 0.0
-    """Initial heading = course (no wind during trim), rad from north."""
+    """Initial ground course, rad from north (the trim is flown in the air mass of the steady
+    wind: the heading is what the wind triangle needs, :func:`air_mass_state`)."""
 
 
 @dataclass(frozen=True)
@@ -674,10 +675,6 @@ class Plant:
         rho = isa_density(h_msl_m)
         return math.sqrt(2.0 * self.mass_kg * G0_MPS2 / (rho * self.wing_area_m2 * CL_MAX))
 
-    def _freeze(self, frozen: bool) -> None:
-        for name, default in zip(_INTEGRATORS, self._default_integrators, strict=True):
-            self._fdm[name] = 0 if frozen else default
-
     def freeze_integration(self, frozen: bool = True) -> None:
         """Freeze (or release) JSBSim's state integration for quasi-static measurements.
 
@@ -686,35 +683,8 @@ class Plant:
         ``reset`` always releases. (The earth keeps turning under the held inertial position:
         the longitude drifts by 7.3e-5 rad/s while frozen.)
         """
-        self._freeze(frozen)
-
-    def settle(
-        self,
-        max_frames: int = 4000,
-        chunk: int = 40,
-        min_frames: int = 200,
-        servo_tol_rad: float = 1e-13,
-        rpm_tol: float = 1e-7,
-    ) -> int:
-        """With integration frozen: run frames until the servos and the rpm are steady
-        (see ``_settle``); returns the frames run."""
-        return self._settle(max_frames, chunk, min_frames, servo_tol_rad, rpm_tol)
-
-    def set_initial_state(
-        self,
-        ic: InitialConditions,
-        alpha_rad: float,
-        phi_rad: float,
-        p_radps: float = 0.0,
-        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
-    ) -> None:
-        """JSBSim's initial conditions (``run_ic``) for flight in the air mass of the steady
-        ``wind_ned`` (m/s, TO): airspeed ``ic.airspeed_mps``, the given angle of attack and
-        bank, zero sideslip, level in the air, roll rate ``p_radps`` (q = r = 0), ground COURSE
-        ``ic.course_rad`` (the heading is what the wind triangle needs, :func:`air_mass_state`);
-        the atmosphere's steady wind is set to ``wind_ned``. Servo and engine states are kept
-        (the trim settles them)."""
-        self._set_ic(ic, alpha_rad, phi_rad, p_radps, wind_ned)
+        for name, default in zip(_INTEGRATORS, self._default_integrators, strict=True):
+            self._fdm[name] = 0 if frozen else default
 
     def set_commands(
         self, aileron_rad: float, elevator_rad: float, rudder_rad: float, throttle: float
@@ -747,7 +717,7 @@ class Plant:
         """Time zero of the run is now (``sim_time_s`` and ``state().t_s`` count from here)."""
         self._t0_s = self._n_time.get_double_value()
 
-    def _set_ic(
+    def set_initial_state(
         self,
         ic: InitialConditions,
         alpha_rad: float,
@@ -755,6 +725,12 @@ class Plant:
         p_radps: float = 0.0,
         wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> None:
+        """JSBSim's initial conditions (``run_ic``) for flight in the air mass of the steady
+        ``wind_ned`` (m/s, TO): airspeed ``ic.airspeed_mps``, the given angle of attack and
+        bank, zero sideslip, level in the air, roll rate ``p_radps`` (q = r = 0), ground COURSE
+        ``ic.course_rad`` (the heading is what the wind triangle needs, :func:`air_mass_state`);
+        the atmosphere's steady wind is set to ``wind_ned``. Servo and engine states are kept
+        (the trim settles them)."""
         fdm = self._fdm
         lat0 = ic.home_lat_deg * DEG
         r_m, r_n = _radii(lat0)
@@ -794,7 +770,7 @@ class Plant:
         self._r_m, self._r_n = _radii(self._home_lat_rad)
         self._cos_lat0 = math.cos(self._home_lat_rad)
 
-    def _settle(
+    def settle(
         self,
         max_frames: int = 4000,
         chunk: int = 40,
@@ -858,14 +834,14 @@ class Plant:
         h_msl = ic.home_alt_msl_m + ic.altitude_m
         self.stall_speed_mps = self.stall_speed_at(h_msl)
         if not trim:
-            self._set_ic(ic, 0.0, 0.0, 0.0, wind_ned)
+            self.set_initial_state(ic, 0.0, 0.0, 0.0, wind_ned)
             self.set_controls(0.0, 0.0, 0.0, 0.5)
-            self._freeze(True)
-            self._settle()
-            self._freeze(False)
+            self.freeze_integration(True)
+            self.settle()
+            self.freeze_integration(False)
             # the settle frames moved the longitude (earth turns)
-            self._set_ic(ic, 0.0, 0.0, 0.0, wind_ned)
-            self._t0_s = self._n_time.get_double_value()
+            self.set_initial_state(ic, 0.0, 0.0, 0.0, wind_ned)
+            self.start_clock()
             from sim.trim import TrimResult
 
             res = TrimResult(v, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, self._n_rpm.get_double_value())
