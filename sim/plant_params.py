@@ -57,10 +57,6 @@ class PlantParams:
     def __post_init__(self) -> None:
         validate(self, "plant")
 
-    def is_nominal(self) -> bool:
-        """True when every field has its default (the model flies unchanged)."""
-        return self == PlantParams()
-
     def changed(self) -> dict[str, float]:
         """The fields that differ from the nominal model, by name."""
         nominal = PlantParams()

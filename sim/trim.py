@@ -256,13 +256,6 @@ def establish(
     )
 
 
-def trim_level(
-    plant: Plant, ic: InitialConditions, wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0)
-) -> TrimResult:
-    """Trim ``plant`` at ``ic`` in the steady wind (what ``Plant.reset(ic)`` does)."""
-    return plant.reset(ic, wind_ned=wind_ned)
-
-
 def _check_range(plant: Plant, ic: InitialConditions, x: np.ndarray, final: bool = False) -> None:
     v = ic.airspeed_mps
     alpha, phi, thr = x[0], x[1], x[2]
