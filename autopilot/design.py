@@ -13,7 +13,6 @@ parameters and options go through the one parameter pipeline (:mod:`core.params`
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -28,7 +27,7 @@ from core.design import (
     DesignReport,
     Discrepancy,
     GainRange,
-    allowed_ranges,
+    make_report,
 )
 from core.params import ParamError, apply_overrides_many, ordered, param, validate
 
@@ -104,10 +103,6 @@ def checkable() -> list[str]:
 def options_class(name: str) -> type:
     """The checker-options dataclass of a checkable autopilot."""
     return {"sta": StaOptions}[name]
-
-
-def _items(params: Any) -> tuple[tuple[str, Any], ...]:
-    return tuple((f.name, getattr(params, f.name)) for f in dataclasses.fields(params))
 
 
 def check(name: str, overrides: Mapping[str, Any] | None = None) -> DesignReport:
@@ -222,14 +217,13 @@ def _check_sta(p: Any, opt: StaOptions) -> DesignReport:
         f"{thesis.C_SECTION_5_2_2_1} and |a|max = {thesis.A_MAX_SECTION_5_2_2_1} (section "
         "5.2.2.1, C_s = 10); the defaults here are Appendix B's.",
     )
-    return DesignReport(
-        law="sta",
-        params=_items(p),
-        options=_items(opt),
+    return make_report(
+        "sta",
+        p,
+        opt,
         bounds=bounds,
         conditions=tuple(conds),
         ranges=ranges,
         discrepancies=disc,
         notes=notes,
-        allowed=allowed_ranges(type(p), type(opt)),
     )

@@ -7,7 +7,7 @@ parameter set and returns a frozen :class:`DesignReport`. Standard library only.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 from core.params import describe
@@ -20,6 +20,7 @@ __all__ = [
     "Discrepancy",
     "GainRange",
     "allowed_ranges",
+    "make_report",
 ]
 
 
@@ -186,6 +187,23 @@ class DesignReport:
         for n in self.notes:
             lines.append(f"note: {n}")
         return "\n".join(lines)
+
+
+def make_report(law: str, params: Any, options: Any, **kwargs: Any) -> DesignReport:
+    """A :class:`DesignReport` of ``law`` listing every field of ``params`` (the law's Params)
+    and ``options`` (the checker's) with its value and allowed range; ``kwargs`` are the
+    report's bounds, conditions, ranges, discrepancies and notes."""
+    return DesignReport(
+        law=law,
+        params=_items(params),
+        options=_items(options),
+        allowed=allowed_ranges(type(params), type(options)),
+        **kwargs,
+    )
+
+
+def _items(params: Any) -> tuple[tuple[str, Any], ...]:
+    return tuple((f.name, getattr(params, f.name)) for f in fields(params))
 
 
 def _fmt(v: Any) -> str:

@@ -47,7 +47,7 @@ from core.design import (
     DesignReport,
     Discrepancy,
     GainRange,
-    allowed_ranges,
+    make_report,
 )
 from core.params import ParamError, apply_overrides_many, param, validate
 from guidance.registry import names as registered_names
@@ -140,20 +140,6 @@ def _split(law: str, options: Any, overrides: Mapping[str, Any] | None) -> tuple
     except ParamError as exc:
         raise DesignInputError(str(exc)) from None
     return params, opts
-
-
-def _report(law: str, p: Any, opt: Any, **kwargs: Any) -> DesignReport:
-    return DesignReport(
-        law=law,
-        params=_params_items(p),
-        options=_params_items(opt),
-        allowed=allowed_ranges(type(p), type(opt)),
-        **kwargs,
-    )
-
-
-def _params_items(params: Any) -> tuple[tuple[str, Any], ...]:
-    return tuple((f.name, getattr(params, f.name)) for f in dataclasses.fields(params))
 
 
 def _v_grid(v_min: float, v_max: float, n: int = 11) -> np.ndarray:
@@ -250,7 +236,7 @@ def _fosmc(
         f"(3.17): |V~ - V| <= {u:g} V, so |V~^2 - V^2| <= {dv2:.4g} V^2 "
         "(the thesis's 0.42 in (3.18) is 2 x 0.21 for 10 %).",
     )
-    return _report(law, p, opt, bounds=bounds, conditions=conds, ranges=ranges, notes=notes)
+    return make_report(law, p, opt, bounds=bounds, conditions=conds, ranges=ranges, notes=notes)
 
 
 def _check_sigma_p(overrides: Mapping[str, Any] | None) -> DesignReport:
@@ -539,7 +525,7 @@ def _check_twisting(
         "(select with --set c_region=sliding, or give --set c_bound=VALUE).",
         "r1, r2 are in rad (the thesis prints them in degrees).",
     )
-    return _report(
+    return make_report(
         law,
         p,
         opt,
@@ -627,7 +613,7 @@ def _check_manifold3d(overrides: Mapping[str, Any] | None) -> DesignReport:
         f"(6.22) is (6.21) with V~ = (1+{u:g}) V: |g/V~ - g/V| = {1 - 1 / (1 + u):.4g} g/V "
         "(thesis 0.091) and |V~ - V| = 0.1 V; evaluated over the V envelope.",
     )
-    return _report(
+    return make_report(
         "manifold3d", p, opt, bounds=bounds, conditions=conds, ranges=ranges, notes=notes
     )
 
