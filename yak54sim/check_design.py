@@ -24,9 +24,7 @@ bad input (unknown law, unknown parameter, value out of range, unreadable scenar
 
 from __future__ import annotations
 
-import dataclasses
 import json
-import math
 import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -34,7 +32,7 @@ from typing import Any
 from autopilot import design as autopilot_design
 from core.design import DesignInputError, DesignReport
 from guidance import design as guidance_design
-from yak54sim.arguments import subcommand_parser
+from yak54sim.arguments import jsonable, subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, FAILED, OK
 
 
@@ -72,23 +70,10 @@ def parse_sets(items: Sequence[str]) -> dict[str, Any]:
     return out
 
 
-def _plain(obj: Any) -> Any:
-    """A report as JSON-able data (non-finite floats as null)."""
-    if dataclasses.is_dataclass(obj):
-        out = {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
-        if isinstance(obj, DesignReport):
-            out["passed"] = obj.passed
-        return out
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
 def report_json(report: DesignReport) -> dict[str, Any]:
-    """``--json`` form of a design report: every bound, condition, range and discrepancy."""
-    return _plain(report)
+    """``--json`` form of a design report: every bound, condition, range and discrepancy,
+    then ``passed``."""
+    return {**jsonable(report), "passed": report.passed}
 
 
 def _check_scenario(path: str, sets: Sequence[str], prog: str, as_json: bool = False) -> int:
@@ -128,7 +113,7 @@ def _check_scenario(path: str, sets: Sequence[str], prog: str, as_json: bool = F
         out("  none (straight legs only)")
     for turn in turns:
         out(f"  {turn.describe()}  -> {'pass' if turn.fits else 'FAIL'}")
-        doc["turns"].append({**_plain(turn), "bank_rad": turn.bank_rad, "fits": turn.fits})
+        doc["turns"].append({**jsonable(turn), "bank_rad": turn.bank_rad, "fits": turn.fits})
         passed = passed and turn.fits
     doc["notes"] = list(scenario.path_manager().notes)
     for note in doc["notes"]:

@@ -17,20 +17,18 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import platform
 import signal
 import sys
 import time
 import traceback
-from dataclasses import asdict, is_dataclass
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 from sim.scenario import ScenarioError, load_scenario
 from yak54sim import exit_codes
-from yak54sim.arguments import subcommand_parser
+from yak54sim.arguments import jsonable, subcommand_parser
 from yak54sim.runfolder import RunFolder, RunFolderError, check_name, free_folder
 
 SUMMARY_FIELDS: tuple[tuple[str, str, str], ...] = (
@@ -69,18 +67,6 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[pkg] = "unknown"
     return out
-
-
-def _jsonable(obj: Any) -> Any:
-    if is_dataclass(obj):
-        obj = asdict(obj)
-    if isinstance(obj, dict):
-        return {k: _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def format_summary(name: str, status: str, reason: str, m: dict[str, Any]) -> str:
@@ -369,12 +355,12 @@ def _fly_and_write(
         "metrics": result.metrics.as_dict(),
         "notes": explain(result.log, result.metrics, result.status),
         "warnings": warnings,
-        "trim": _jsonable(result.trim),
+        "trim": jsonable(result.trim),
         "simulated_s": sim_s,
         "wall_s": round(wall, 3),
         "real_time_factor": round(sim_s / wall, 2) if wall > 0 else None,
         "files": ["run.csv", "scenario.yaml", *figures],
         "versions": versions(),
     }
-    folder.commit(_jsonable(summary))
+    folder.commit(jsonable(summary))
     return exit_codes.OK, summary
