@@ -11,6 +11,7 @@ from core import units
 from sim.scenario.errors import Problem
 from sim.scenario.fields import MAX_DURATION_S, Bool, Float, Section, spec_field
 from sim.wind import (
+    SEVERITIES,
     GustParams,
     ShearParams,
     TurbulenceParams,
@@ -50,7 +51,7 @@ class TurbulenceSpec(Section):
     @field_validator("severity")
     @classmethod
     def _severity(cls, v: Any) -> Any:
-        if isinstance(v, str) and v in ("light", "moderate", "severe"):
+        if isinstance(v, str) and v in SEVERITIES:
             return v
         if isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= 7:
             return v
