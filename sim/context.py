@@ -7,9 +7,9 @@ process (tests/test_run_api.py checks it).
 
 What is reused:
 
-* **trim solutions**: the Newton solve of the trim (about 15 evaluations of the settled
-  accelerations) depends only on the model, the physics rate, the plant parameters, the
-  initial conditions and the steady wind at the start. Its result, a
+* **trim solutions**: the Newton solve of the trim (12-14 evaluations of the settled
+  accelerations from 28 to 38 m/s) depends only on the model, the physics rate, the plant
+  parameters, the initial conditions and the steady wind at the start. Its result, a
   :class:`sim.trim.TrimSolution`, is kept under exactly those inputs. Every run, warm or
   cold, builds its trimmed state from the solution on a freshly loaded model
   (:func:`sim.trim.establish`), so a reused solution gives the same state as a new one.

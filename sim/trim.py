@@ -44,7 +44,7 @@ if TYPE_CHECKING:
     from sim.plant import Plant
 
 TRIM_MAX_ITERATIONS = 30
-"""Newton iterations of the trim (it converges in 5-6)."""
+"""Newton iterations of the trim (it converges in 5-7 from 14 to 45 m/s)."""
 
 
 @dataclass(frozen=True)
@@ -166,7 +166,7 @@ def solve(
     Jacobian (6 evaluations of the accelerations, each with the servos and the rpm settled)
     is computed once and again only when a step reduces the largest residual by less than
     half; every other iteration costs one evaluation. Steps in alpha and bank are damped to
-    2 and 8 deg. Converges in 5-8 iterations, about half the evaluations of plain Newton.
+    2 and 8 deg. Converges in 5-7 iterations, about half the evaluations of plain Newton.
     """
     v = ic.airspeed_mps
     rho = isa_density(ic.home_alt_msl_m + ic.altitude_m)
