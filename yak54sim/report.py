@@ -20,7 +20,7 @@ from sim.plant import (
     TrimRangeError,
     isa_density,
 )
-from yak54sim.arguments import subcommand_parser
+from yak54sim.arguments import jsonable, subcommand_parser
 from yak54sim.exit_codes import BAD_INPUT, OK
 
 
@@ -156,7 +156,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim report") -> in
     args = ap.parse_args(argv)
     try:
         f = figures(Plant(physics_hz=args.physics_hz))
-        print(json.dumps(f, indent=2) if args.json else format_report(f))
+        print(json.dumps(jsonable(f), indent=2) if args.json else format_report(f))
     except (PlantError, ValueError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return BAD_INPUT
