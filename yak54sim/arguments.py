@@ -32,14 +32,17 @@ class _Parser(argparse.ArgumentParser):
 
 
 def jsonable(obj: Any) -> Any:
-    """``obj`` as plain JSON data: a dataclass as a dict of its fields, tuples as lists, NaN
-    and infinities as ``None`` (JSON ``null``: a figure that is not defined), recursively."""
+    """``obj`` as plain JSON data: a dataclass as a dict of its fields, tuples as lists, numpy
+    scalars as Python numbers, NaN and infinities as ``None`` (JSON ``null``: a figure that is
+    not defined), recursively."""
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         obj = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
     if isinstance(obj, dict):
         return {k: jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [jsonable(v) for v in obj]
+    if hasattr(obj, "item") and callable(obj.item):
+        return jsonable(obj.item())  # a numpy scalar (numpy.int64, numpy.bool_ ...)
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
