@@ -108,9 +108,9 @@ def test_loiter_two_laps_altitude_and_airspeed_held(loiter):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="target missed: steady |y| reaches 10.0-10.3 m (true position) on the downwind "
-    "fillets (ground speed 38 m/s), median 7.7 m after capture (thesis: 6-7 m steady error), "
-    "dominated by the bank that balances the Cy0 side force",
+    reason="target missed: steady |y| reaches 10.2 m (true position, after 40 s) on the "
+    "downwind fillets (ground speed 38 m/s), median 7.6 m (thesis: 6-7 m steady error), "
+    "dominated by the bank that balances the Cy0 side force (run with -s to print the figures)",
 )
 def test_loiter_steady_cross_track_below_10m(loiter):
     df = loiter.log
