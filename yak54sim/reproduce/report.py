@@ -467,21 +467,10 @@ def _envelope(rep: Report, res: Results) -> None:
     rep.paragraph(_envelope_answer(res.envelope))
 
 
-THESIS_PAIRS = {
-    "sigma_z": "sta",
-    "sigma_p": "sta",
-    "sigma_c": "sta",
-    "rta": "lead_lag",
-    "pigc": "sta",
-    "manifold3d": "sta",
-}
-"""The law/autopilot pairings the thesis flew."""
-
-
 def _envelope_answer(env: list[studies.EnvelopeFigures]) -> str:
     done = [f for f in env if math.isfinite(f.overshoot_deg)]
     over = [f for f in done if f.overshoot_deg > 0.0]
-    thesis = [f for f in done if THESIS_PAIRS.get(f.law) == f.autopilot]
+    thesis = [f for f in done if studies.THESIS_PAIRS.get(f.law) == f.autopilot]
     parts = []
     if done:
         worst = max(done, key=lambda f: f.overshoot_deg)

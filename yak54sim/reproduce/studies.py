@@ -26,18 +26,17 @@ from yak54sim.reproduce.experiments import RunSpec
 
 LAWS = ("sigma_z", "sigma_p", "sigma_c", "rta", "pigc", "manifold3d", "pd", "l1")
 AUTOPILOTS = ("lead_lag", "smc1", "sta")
-ORBIT_LAWS: dict[str, str] = {
+THESIS_PAIRS: dict[str, str] = {
     "sigma_z": "sta",
     "sigma_p": "sta",
     "sigma_c": "sta",
     "rta": "lead_lag",
     "pigc": "sta",
     "manifold3d": "sta",
-    "pd": "sta",
-    "l1": "sta",
 }
-"""Law -> its chapter's roll autopilot (Chapter 3 and 5-6: STA; Chapter 4: lead-lag; the
-baselines fly with STA)."""
+"""The law/autopilot pairings the thesis flew (Chapters 3 and 5-6: STA; Chapter 4: lead-lag)."""
+ORBIT_LAWS: dict[str, str] = {**THESIS_PAIRS, "pd": "sta", "l1": "sta"}
+"""Law -> its chapter's roll autopilot; the baselines fly with STA."""
 ORBIT_SCENARIO = "orbit_entry_reversed"
 MODES = ("thesis", "projection")
 
