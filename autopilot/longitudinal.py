@@ -83,6 +83,56 @@ class AltitudeOutput(NamedTuple):
     theta_ref_saturated: bool = False
 
 
+@dataclass(frozen=True)
+class AltitudeHoldParams:
+    """Gains, limits and trim of the altitude hold (SI)."""
+
+    kp_h_radpm: float = param(
+        0.012, "rad/m", "pitch reference per m of altitude error", ge=0.0, le=1.0
+    )
+    ki_h_radpms: float = param(0.001, "rad/(m s)", "altitude integrator gain", ge=0.0, le=1.0)
+    kd_h_radspm: float = param(
+        0.02, "rad s/m", "pitch reference per m/s of climb rate", ge=0.0, le=1.0
+    )
+    i_h_max_rad: float = param(
+        5.0 * DEG, "rad", "authority of the altitude integrator", ge=0.0, le=90.0 * DEG
+    )
+    i_h_band_m: float = param(
+        5.0, "m", "the altitude integrator runs only while |e_h| < band", ge=0.0, le=1000.0
+    )
+    theta_max_rad: float = param(
+        15.0 * DEG, "rad", "upper limit of the pitch reference", ge=-60 * DEG, le=60 * DEG
+    )
+    theta_min_rad: float = param(
+        -10.0 * DEG, "rad", "lower limit of the pitch reference", ge=-60 * DEG, le=60 * DEG
+    )
+    kp_theta: float = param(1.2, "-", "elevator per rad of pitch error (rad/rad)", ge=0.0, le=20.0)
+    ki_theta_ps: float = param(0.6, "1/s", "pitch integrator gain", ge=0.0, le=20.0)
+    kq_s: float = param(0.12, "s", "elevator per rad/s of pitch rate", ge=0.0, le=10.0)
+    i_theta_max_rad: float = param(
+        8.0 * DEG, "rad", "authority of the pitch integrator", ge=0.0, le=90.0 * DEG
+    )
+    k_turn_theta_rad: float = _angle(0.0, "pitch reference per unit (1/cos phi - 1)")
+    k_turn_elevator_rad: float = _angle(4.0 * DEG, "nose-up elevator per unit (1/cos phi - 1)")
+    phi_turn_max_rad: float = param(
+        60.0 * DEG, "rad", "cap on |phi| in the turn feed-forward", ge=0.0, lt=90.0 * DEG
+    )
+    elevator_trim_rad: float = _angle(0.0, "elevator of the trim (from the plant's trim)")
+    theta_trim_rad: float = param(
+        0.0, "rad", "pitch of the trim (from the plant's trim)", ge=-60 * DEG, le=60 * DEG
+    )
+    elevator_min_rad: float = _angle(-25.0 * DEG, "lower elevator limit")
+    elevator_max_rad: float = _angle(25.0 * DEG, "upper elevator limit")
+
+    def __post_init__(self) -> None:
+        validate(
+            self,
+            "altitude hold",
+            ordered("theta_min_rad", "theta_max_rad"),
+            ordered("elevator_min_rad", "elevator_max_rad"),
+        )
+
+
 class AltitudeHold:
     """Altitude hold: outer PI + climb-rate damping to theta_ref, inner pitch PI + q damping.
 
@@ -104,58 +154,9 @@ class AltitudeHold:
 
     name: ClassVar[str] = "altitude_hold"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Gains, limits and trim of the altitude hold (SI)."""
+    Params: ClassVar[type[AltitudeHoldParams]] = AltitudeHoldParams
 
-        kp_h_radpm: float = param(
-            0.012, "rad/m", "pitch reference per m of altitude error", ge=0.0, le=1.0
-        )
-        ki_h_radpms: float = param(0.001, "rad/(m s)", "altitude integrator gain", ge=0.0, le=1.0)
-        kd_h_radspm: float = param(
-            0.02, "rad s/m", "pitch reference per m/s of climb rate", ge=0.0, le=1.0
-        )
-        i_h_max_rad: float = param(
-            5.0 * DEG, "rad", "authority of the altitude integrator", ge=0.0, le=90.0 * DEG
-        )
-        i_h_band_m: float = param(
-            5.0, "m", "the altitude integrator runs only while |e_h| < band", ge=0.0, le=1000.0
-        )
-        theta_max_rad: float = param(
-            15.0 * DEG, "rad", "upper limit of the pitch reference", ge=-60 * DEG, le=60 * DEG
-        )
-        theta_min_rad: float = param(
-            -10.0 * DEG, "rad", "lower limit of the pitch reference", ge=-60 * DEG, le=60 * DEG
-        )
-        kp_theta: float = param(
-            1.2, "-", "elevator per rad of pitch error (rad/rad)", ge=0.0, le=20.0
-        )
-        ki_theta_ps: float = param(0.6, "1/s", "pitch integrator gain", ge=0.0, le=20.0)
-        kq_s: float = param(0.12, "s", "elevator per rad/s of pitch rate", ge=0.0, le=10.0)
-        i_theta_max_rad: float = param(
-            8.0 * DEG, "rad", "authority of the pitch integrator", ge=0.0, le=90.0 * DEG
-        )
-        k_turn_theta_rad: float = _angle(0.0, "pitch reference per unit (1/cos phi - 1)")
-        k_turn_elevator_rad: float = _angle(4.0 * DEG, "nose-up elevator per unit (1/cos phi - 1)")
-        phi_turn_max_rad: float = param(
-            60.0 * DEG, "rad", "cap on |phi| in the turn feed-forward", ge=0.0, lt=90.0 * DEG
-        )
-        elevator_trim_rad: float = _angle(0.0, "elevator of the trim (from the plant's trim)")
-        theta_trim_rad: float = param(
-            0.0, "rad", "pitch of the trim (from the plant's trim)", ge=-60 * DEG, le=60 * DEG
-        )
-        elevator_min_rad: float = _angle(-25.0 * DEG, "lower elevator limit")
-        elevator_max_rad: float = _angle(25.0 * DEG, "upper elevator limit")
-
-        def __post_init__(self) -> None:
-            validate(
-                self,
-                "altitude hold",
-                ordered("theta_min_rad", "theta_max_rad"),
-                ordered("elevator_min_rad", "elevator_max_rad"),
-            )
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: AltitudeHoldParams | None = None) -> None:
         self.params = params if params is not None else AltitudeHold.Params()
         self.reset()
 
@@ -220,6 +221,27 @@ class AirspeedOutput(NamedTuple):
     saturated: bool = False
 
 
+@dataclass(frozen=True)
+class AirspeedHoldParams:
+    """Gains, throttle range and trim of the airspeed hold."""
+
+    kp_per_mps: float = param(0.1, "1/(m/s)", "throttle per m/s of airspeed error", ge=0.0, le=10.0)
+    ki_per_m: float = param(
+        0.05, "1/m", "throttle per (m/s * s) of airspeed error", ge=0.0, le=10.0
+    )
+    throttle_trim: float = param(
+        0.5, "-", "throttle of the trim (from the plant's trim)", ge=0.0, le=1.0
+    )
+    throttle_min: float = param(0.0, "-", "lowest throttle command", ge=0.0, le=1.0)
+    throttle_max: float = param(1.0, "-", "highest throttle command", ge=0.0, le=1.0)
+    anti_windup: bool = param(
+        True, "-", "conditional integration (false: plain integrator, for comparison only)"
+    )
+
+    def __post_init__(self) -> None:
+        validate(self, "airspeed hold", ordered("throttle_min", "throttle_max"))
+
+
 class AirspeedHold:
     """Airspeed hold through throttle: PI with trim feed-forward and integrator clamping.
 
@@ -235,29 +257,9 @@ class AirspeedHold:
 
     name: ClassVar[str] = "airspeed_hold"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Gains, throttle range and trim of the airspeed hold."""
+    Params: ClassVar[type[AirspeedHoldParams]] = AirspeedHoldParams
 
-        kp_per_mps: float = param(
-            0.1, "1/(m/s)", "throttle per m/s of airspeed error", ge=0.0, le=10.0
-        )
-        ki_per_m: float = param(
-            0.05, "1/m", "throttle per (m/s * s) of airspeed error", ge=0.0, le=10.0
-        )
-        throttle_trim: float = param(
-            0.5, "-", "throttle of the trim (from the plant's trim)", ge=0.0, le=1.0
-        )
-        throttle_min: float = param(0.0, "-", "lowest throttle command", ge=0.0, le=1.0)
-        throttle_max: float = param(1.0, "-", "highest throttle command", ge=0.0, le=1.0)
-        anti_windup: bool = param(
-            True, "-", "conditional integration (false: plain integrator, for comparison only)"
-        )
-
-        def __post_init__(self) -> None:
-            validate(self, "airspeed hold", ordered("throttle_min", "throttle_max"))
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: AirspeedHoldParams | None = None) -> None:
         self.params = params if params is not None else AirspeedHold.Params()
         self.reset()
 
@@ -301,6 +303,26 @@ class YawOutput(NamedTuple):
     saturated: bool = False
 
 
+@dataclass(frozen=True)
+class YawDamperParams:
+    """Gains and limits of the yaw damper and turn coordinator (SI)."""
+
+    k_r_s: float = param(
+        0.25, "s", "rudder (rad) per rad/s of washed-out yaw rate", ge=0.0, le=10.0
+    )
+    washout_tau_s: float = param(1.0, "s", "washout time constant", gt=0.0, le=100.0)
+    k_tc_s: float = param(0.1, "s", "rudder (rad) per rad/s of (r - r_ref)", ge=0.0, le=10.0)
+    rudder_trim_rad: float = _angle(0.0, "rudder of the trim (from the plant's trim)")
+    rudder_max_rad: float = param(
+        20.0 * DEG, "rad", "rudder limit (+-)", gt=0.0, le=SURFACE_TRAVEL_RAD
+    )
+    v_min_mps: float = param(10.0, "m/s", "floor on V in r_ref", gt=0.0, le=100.0)
+    g_mps2: float = param(G_MPS2, "m/s^2", "gravity in r_ref = g sin(phi) / V", gt=0.0, le=20.0)
+
+    def __post_init__(self) -> None:
+        validate(self, "yaw damper")
+
+
 class YawDamper:
     """Washed-out yaw-rate damper plus turn coordination, on the rudder.
 
@@ -315,26 +337,9 @@ class YawDamper:
 
     name: ClassVar[str] = "yaw_damper"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Gains and limits of the yaw damper and turn coordinator (SI)."""
+    Params: ClassVar[type[YawDamperParams]] = YawDamperParams
 
-        k_r_s: float = param(
-            0.25, "s", "rudder (rad) per rad/s of washed-out yaw rate", ge=0.0, le=10.0
-        )
-        washout_tau_s: float = param(1.0, "s", "washout time constant", gt=0.0, le=100.0)
-        k_tc_s: float = param(0.1, "s", "rudder (rad) per rad/s of (r - r_ref)", ge=0.0, le=10.0)
-        rudder_trim_rad: float = _angle(0.0, "rudder of the trim (from the plant's trim)")
-        rudder_max_rad: float = param(
-            20.0 * DEG, "rad", "rudder limit (+-)", gt=0.0, le=SURFACE_TRAVEL_RAD
-        )
-        v_min_mps: float = param(10.0, "m/s", "floor on V in r_ref", gt=0.0, le=100.0)
-        g_mps2: float = param(G_MPS2, "m/s^2", "gravity in r_ref = g sin(phi) / V", gt=0.0, le=20.0)
-
-        def __post_init__(self) -> None:
-            validate(self, "yaw damper")
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: YawDamperParams | None = None) -> None:
         self.params = params if params is not None else YawDamper.Params()
         self.reset()
 

@@ -93,6 +93,34 @@ def _tustin_first_order(b1: float, b0: float, a0: float, dt: float) -> tuple[flo
     return (b1 * c + b0) / den, (b0 - b1 * c) / den, (a0 - c) / den
 
 
+@dataclass(frozen=True)
+class LeadLagAutopilotParams:
+    """Coefficients of (4.4) (rad/s for poles/zeros) and the output limit (rad)."""
+
+    lead_num_s: float = param(
+        2.646,
+        "s",
+        "s-coefficient of the lead numerator (rad of aileron per rad, times s)",
+        ge=0.0,
+        le=100.0,
+    )
+    lead_num_0: float = param(
+        20.0,
+        "1/s",
+        "constant of the lead numerator (rad of aileron per rad, per s)",
+        ge=0.0,
+        le=1000.0,
+    )
+    lead_pole_radps: float = param(52.92, "rad/s", "pole of the lead section", gt=0.0, le=1e4)
+    lag_zero_radps: float = param(1.0, "rad/s", "zero of the lag section", gt=0.0, le=1e3)
+    lag_pole_radps: float = param(0.1, "rad/s", "pole of the lag section", gt=0.0, le=1e3)
+    gain: float = param(1.0, "-", "scale on K(s) (1: the thesis's (4.4))", ge=0.0, le=100.0)
+    delta_a_max_rad: float = _delta_a_max_param()
+
+    def __post_init__(self) -> None:
+        validate(self, "roll autopilot 'lead_lag'")
+
+
 class LeadLagAutopilot:
     """Lead-lag roll autopilot (4.4), K(s) = (2.646 s + 20)(s + 1) / ((s + 52.92)(s + 0.1)).
 
@@ -108,34 +136,9 @@ class LeadLagAutopilot:
 
     name: ClassVar[str] = "lead_lag"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Coefficients of (4.4) (rad/s for poles/zeros) and the output limit (rad)."""
+    Params: ClassVar[type[LeadLagAutopilotParams]] = LeadLagAutopilotParams
 
-        lead_num_s: float = param(
-            2.646,
-            "s",
-            "s-coefficient of the lead numerator (rad of aileron per rad, times s)",
-            ge=0.0,
-            le=100.0,
-        )
-        lead_num_0: float = param(
-            20.0,
-            "1/s",
-            "constant of the lead numerator (rad of aileron per rad, per s)",
-            ge=0.0,
-            le=1000.0,
-        )
-        lead_pole_radps: float = param(52.92, "rad/s", "pole of the lead section", gt=0.0, le=1e4)
-        lag_zero_radps: float = param(1.0, "rad/s", "zero of the lag section", gt=0.0, le=1e3)
-        lag_pole_radps: float = param(0.1, "rad/s", "pole of the lag section", gt=0.0, le=1e3)
-        gain: float = param(1.0, "-", "scale on K(s) (1: the thesis's (4.4))", ge=0.0, le=100.0)
-        delta_a_max_rad: float = _delta_a_max_param()
-
-        def __post_init__(self) -> None:
-            validate(self, "roll autopilot 'lead_lag'")
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: LeadLagAutopilotParams | None = None) -> None:
         self.params = params if params is not None else LeadLagAutopilot.Params()
         self._dt: float | None = None
         self._lead = (0.0, 0.0, 0.0)
@@ -185,6 +188,35 @@ class LeadLagAutopilot:
 # --------------------------------------------------------------------------------------------
 
 
+@dataclass(frozen=True)
+class SMC1AutopilotParams:
+    """Parameters of (B.8)-(B.18) (SI)."""
+
+    c_s: float = param(5.0, "1/s", "sliding-surface slope C_s, Appendix B", gt=0.0, le=100.0)
+    k_rad: float = param(
+        2.0 * DEG, "rad", "switching gain (rad of aileron)", ge=0.0, le=SERVO_TRAVEL_RAD
+    )
+    eps_radps: float = param(
+        0.05, "rad/s", "boundary layer on s_a (0: pure sign)", ge=0.0, le=100.0
+    )
+    roll_power_per_m: float = param(
+        KB_THESIS, "1/(m rad)", "a_1delta / V^2, (B.31)-(B.32)", gt=0.0, le=10.0
+    )
+    clp_over_clda: float = param(
+        -0.5858 / 0.3707,
+        "-",
+        "roll damping over aileron power, Cl_p / Cl_da (Table B.1)",
+        ge=-100.0,
+        le=0.0,
+    )
+    span_m: float = param(2.0, "m", "wing span b in the damping term b/(2V)", gt=0.0, le=20.0)
+    v_min_mps: float = param(15.0, "m/s", "floor on V in a_1delta", gt=0.0, le=100.0)
+    delta_a_max_rad: float = _delta_a_max_param()
+
+    def __post_init__(self) -> None:
+        validate(self, "roll autopilot 'smc1'")
+
+
 class SMC1Autopilot:
     """First-order sliding-mode roll autopilot, (B.8)-(B.18), with a boundary layer.
 
@@ -203,35 +235,9 @@ class SMC1Autopilot:
 
     name: ClassVar[str] = "smc1"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Parameters of (B.8)-(B.18) (SI)."""
+    Params: ClassVar[type[SMC1AutopilotParams]] = SMC1AutopilotParams
 
-        c_s: float = param(5.0, "1/s", "sliding-surface slope C_s, Appendix B", gt=0.0, le=100.0)
-        k_rad: float = param(
-            2.0 * DEG, "rad", "switching gain (rad of aileron)", ge=0.0, le=SERVO_TRAVEL_RAD
-        )
-        eps_radps: float = param(
-            0.05, "rad/s", "boundary layer on s_a (0: pure sign)", ge=0.0, le=100.0
-        )
-        roll_power_per_m: float = param(
-            KB_THESIS, "1/(m rad)", "a_1delta / V^2, (B.31)-(B.32)", gt=0.0, le=10.0
-        )
-        clp_over_clda: float = param(
-            -0.5858 / 0.3707,
-            "-",
-            "roll damping over aileron power, Cl_p / Cl_da (Table B.1)",
-            ge=-100.0,
-            le=0.0,
-        )
-        span_m: float = param(2.0, "m", "wing span b in the damping term b/(2V)", gt=0.0, le=20.0)
-        v_min_mps: float = param(15.0, "m/s", "floor on V in a_1delta", gt=0.0, le=100.0)
-        delta_a_max_rad: float = _delta_a_max_param()
-
-        def __post_init__(self) -> None:
-            validate(self, "roll autopilot 'smc1'")
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: SMC1AutopilotParams | None = None) -> None:
         self.params = params if params is not None else SMC1Autopilot.Params()
 
     def reset(self) -> None:
@@ -256,6 +262,48 @@ class SMC1Autopilot:
 # --------------------------------------------------------------------------------------------
 
 
+@dataclass(frozen=True)
+class STAAutopilotParams:
+    """Parameters of (B.27)-(B.30), (5.30), (2.37) (SI; Table 5.2, see the class docstring)."""
+
+    c_s: float = param(10.0, "1/s", "sliding-surface slope C_s, Table 5.2", gt=0.0, le=100.0)
+    lam: float = param(
+        3.0 * DEG,
+        "rad/(rad/s)^gamma",
+        "gain lambda, Table 5.2 (3 deg of aileron)",
+        ge=0.0,
+        le=10.0,
+    )
+    gamma: float = param(
+        0.65, "-", "exponent of |s_a|, Table 5.2; 0 < gamma < 1 (2.37)", gt=0.0, lt=1.0
+    )
+    k: float = param(
+        0.5 * DEG,
+        "rad/s",
+        "integral gain K, Table 5.2 (0.5 deg/s of aileron)",
+        ge=0.0,
+        le=10.0,
+    )
+    eps: float = param(
+        0.5,
+        "rad/s",
+        "boundary layer eps_3 on s_a, Table 5.2 (0: pure sign)",
+        ge=0.0,
+        le=100.0,
+    )
+    u_s_rad: float = param(
+        5.0 * DEG,
+        "rad",
+        "bound U_S of the integrator law (2.37)",
+        gt=0.0,
+        le=SERVO_TRAVEL_RAD,
+    )
+    delta_a_max_rad: float = _delta_a_max_param()
+
+    def __post_init__(self) -> None:
+        validate(self, "roll autopilot 'sta'")
+
+
 class STAAutopilot:
     """Super-twisting roll autopilot, (B.27)-(B.30) with the smoothing of (5.30).
 
@@ -272,48 +320,9 @@ class STAAutopilot:
 
     name: ClassVar[str] = "sta"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Parameters of (B.27)-(B.30), (5.30), (2.37) (SI; Table 5.2, see the class docstring)."""
+    Params: ClassVar[type[STAAutopilotParams]] = STAAutopilotParams
 
-        c_s: float = param(10.0, "1/s", "sliding-surface slope C_s, Table 5.2", gt=0.0, le=100.0)
-        lam: float = param(
-            3.0 * DEG,
-            "rad/(rad/s)^gamma",
-            "gain lambda, Table 5.2 (3 deg of aileron)",
-            ge=0.0,
-            le=10.0,
-        )
-        gamma: float = param(
-            0.65, "-", "exponent of |s_a|, Table 5.2; 0 < gamma < 1 (2.37)", gt=0.0, lt=1.0
-        )
-        k: float = param(
-            0.5 * DEG,
-            "rad/s",
-            "integral gain K, Table 5.2 (0.5 deg/s of aileron)",
-            ge=0.0,
-            le=10.0,
-        )
-        eps: float = param(
-            0.5,
-            "rad/s",
-            "boundary layer eps_3 on s_a, Table 5.2 (0: pure sign)",
-            ge=0.0,
-            le=100.0,
-        )
-        u_s_rad: float = param(
-            5.0 * DEG,
-            "rad",
-            "bound U_S of the integrator law (2.37)",
-            gt=0.0,
-            le=SERVO_TRAVEL_RAD,
-        )
-        delta_a_max_rad: float = _delta_a_max_param()
-
-        def __post_init__(self) -> None:
-            validate(self, "roll autopilot 'sta'")
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: STAAutopilotParams | None = None) -> None:
         self.params = params if params is not None else STAAutopilot.Params()
         self.reset()
 

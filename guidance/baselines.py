@@ -43,6 +43,53 @@ _isfinite = math.isfinite
 _SIN_45 = math.sqrt(0.5)
 
 
+@dataclass(frozen=True)
+class PDLawParams:
+    """PD baseline parameters (SI)."""
+
+    omega_n_radps: float = param(
+        0.5, "rad/s", "natural frequency of the linearised cross-track loop", gt=0.0, le=10.0
+    )
+    zeta: float = param(
+        1.0, "-", "damping ratio of the linearised cross-track loop", gt=0.0, le=10.0
+    )
+    chi_cap_rad: float = param(
+        math.pi / 4.0,
+        "rad",
+        "intercept course of the steady approach far from the path, sets y_lim(V)",
+        gt=0.0,
+        lt=math.pi / 2.0,
+    )
+    k_i_1pm_s: float = param(
+        0.0005,
+        "1/(m s)",
+        "integral gain K_i on the integral of y (adds to u = tan(phi_ref))",
+        ge=0.0,
+        le=1.0,
+    )
+    y_int_m: float = param(
+        20.0, "m", "the integrator runs only while |y| < y_int_m", ge=0.0, le=1e4
+    )
+    i_limit_rad: float = param(
+        math.radians(10.0),
+        "rad",
+        "bound of the integral contribution: |K_i I| <= tan(i_limit_rad)",
+        ge=0.0,
+        lt=math.pi / 2.0,
+    )
+    k_ff: float = param(
+        1.0,
+        "-",
+        "curvature feed-forward weight on (V/g) chi_R_dot (0: pure Fig. 1.2)",
+        ge=0.0,
+        le=2.0,
+    )
+    phi_max_rad: float = phi_max_param()
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'pd'")
+
+
 class PDLaw:
     """Conventional cross-track PD with limited integrator and gain scheduling (Figure 1.2).
 
@@ -53,53 +100,9 @@ class PDLaw:
 
     name: ClassVar[str] = "pd"
 
-    @dataclass(frozen=True)
-    class Params:
-        """PD baseline parameters (SI)."""
+    Params: ClassVar[type[PDLawParams]] = PDLawParams
 
-        omega_n_radps: float = param(
-            0.5, "rad/s", "natural frequency of the linearised cross-track loop", gt=0.0, le=10.0
-        )
-        zeta: float = param(
-            1.0, "-", "damping ratio of the linearised cross-track loop", gt=0.0, le=10.0
-        )
-        chi_cap_rad: float = param(
-            math.pi / 4.0,
-            "rad",
-            "intercept course of the steady approach far from the path, sets y_lim(V)",
-            gt=0.0,
-            lt=math.pi / 2.0,
-        )
-        k_i_1pm_s: float = param(
-            0.0005,
-            "1/(m s)",
-            "integral gain K_i on the integral of y (adds to u = tan(phi_ref))",
-            ge=0.0,
-            le=1.0,
-        )
-        y_int_m: float = param(
-            20.0, "m", "the integrator runs only while |y| < y_int_m", ge=0.0, le=1e4
-        )
-        i_limit_rad: float = param(
-            math.radians(10.0),
-            "rad",
-            "bound of the integral contribution: |K_i I| <= tan(i_limit_rad)",
-            ge=0.0,
-            lt=math.pi / 2.0,
-        )
-        k_ff: float = param(
-            1.0,
-            "-",
-            "curvature feed-forward weight on (V/g) chi_R_dot (0: pure Fig. 1.2)",
-            ge=0.0,
-            le=2.0,
-        )
-        phi_max_rad: float = phi_max_param()
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'pd'")
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: PDLawParams | None = None) -> None:
         self.params = params if params is not None else self.Params()
         self._integral_m_s = 0.0
 
@@ -150,6 +153,55 @@ class PDLaw:
         return new_output(GuidanceOutput, (phi_ref, pd, NAN, NAN, u))
 
 
+@dataclass(frozen=True)
+class L1LawParams:
+    """L1 parameters (SI)."""
+
+    period_s: float = param(
+        12.0,
+        "s",
+        "L1 period T; ArduPilot's default is 17 s, 12 s suits this 1.2 m airframe",
+        gt=0.0,
+        le=100.0,
+    )
+    damping: float = param(0.75, "-", "L1 damping zeta, ArduPilot default", gt=0.0, le=5.0)
+    xtrack_i_gain: float = param(
+        0.02,
+        "1/s",
+        "cross-track integrator gain, ArduPilot default; 0 disables it",
+        ge=0.0,
+        le=1.0,
+    )
+    xtrack_i_limit_rad: float = param(
+        0.1, "rad", "integrator bound, ArduPilot's 0.1 rad", ge=0.0, le=math.pi / 2.0
+    )
+    xtrack_i_band_rad: float = param(
+        math.radians(5.0),
+        "rad",
+        "the integrator runs only while |Nu1| is below this, ArduPilot's 5 deg",
+        ge=0.0,
+        le=math.pi / 2.0,
+    )
+    capture_rad: float = param(
+        math.pi / 4.0,
+        "rad",
+        "limit of Nu1: ArduPilot's 45 deg capture angle",
+        gt=0.0,
+        le=math.pi / 2.0,
+    )
+    l1_min_m: float = param(
+        0.1,
+        "m",
+        "lower bound of the L1 distance, as ArduPilot's MAX(L1, 0.1)",
+        gt=0.0,
+        le=1000.0,
+    )
+    phi_max_rad: float = phi_max_param()
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'l1'")
+
+
 class L1Law:
     """Park-Deyst-How L1 guidance as ArduPilot's AP_L1_Control implements it.
 
@@ -179,55 +231,9 @@ class L1Law:
 
     name: ClassVar[str] = "l1"
 
-    @dataclass(frozen=True)
-    class Params:
-        """L1 parameters (SI)."""
+    Params: ClassVar[type[L1LawParams]] = L1LawParams
 
-        period_s: float = param(
-            12.0,
-            "s",
-            "L1 period T; ArduPilot's default is 17 s, 12 s suits this 1.2 m airframe",
-            gt=0.0,
-            le=100.0,
-        )
-        damping: float = param(0.75, "-", "L1 damping zeta, ArduPilot default", gt=0.0, le=5.0)
-        xtrack_i_gain: float = param(
-            0.02,
-            "1/s",
-            "cross-track integrator gain, ArduPilot default; 0 disables it",
-            ge=0.0,
-            le=1.0,
-        )
-        xtrack_i_limit_rad: float = param(
-            0.1, "rad", "integrator bound, ArduPilot's 0.1 rad", ge=0.0, le=math.pi / 2.0
-        )
-        xtrack_i_band_rad: float = param(
-            math.radians(5.0),
-            "rad",
-            "the integrator runs only while |Nu1| is below this, ArduPilot's 5 deg",
-            ge=0.0,
-            le=math.pi / 2.0,
-        )
-        capture_rad: float = param(
-            math.pi / 4.0,
-            "rad",
-            "limit of Nu1: ArduPilot's 45 deg capture angle",
-            gt=0.0,
-            le=math.pi / 2.0,
-        )
-        l1_min_m: float = param(
-            0.1,
-            "m",
-            "lower bound of the L1 distance, as ArduPilot's MAX(L1, 0.1)",
-            gt=0.0,
-            le=1000.0,
-        )
-        phi_max_rad: float = phi_max_param()
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'l1'")
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: L1LawParams | None = None) -> None:
         self.params = params if params is not None else self.Params()
         self._xtrack_i_rad = 0.0
 

@@ -113,6 +113,38 @@ class _FOSMCLaw:
         return new_output(GuidanceOutput, (phi_ref, s, NAN, NAN, u))
 
 
+@dataclass(frozen=True)
+class SigmaZLawParams:
+    """Parameters of the sigma_z law (SI; see module docstring for units)."""
+
+    alpha1: float = param(
+        0.95, "-", "manifold gain; large-|y| intercept course alpha1 pi/2 rad", gt=0.0, le=1.0
+    )
+    beta1: float = param(
+        math.sqrt(math.pi) * 0.005,
+        "1/m",
+        "manifold curvature; slope of chi_E at y = 0 is alpha1 beta1 rad/m",
+        gt=0.0,
+        le=1.0,
+    )
+    k_z: float = param(0.42, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
+    eps_z: float = param(0.3, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
+    phi_max_rad: float = phi_max_param()
+    sigma_z_min: float = param(
+        0.15,
+        "rad",
+        "design-check only: |sigma| at the boundary-layer edge, as sigma_p_min",
+        gt=0.0,
+        le=math.pi,
+    )
+    v_uncertainty: float = v_uncertainty_param()
+    v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+    v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'sigma_z'", ENVELOPE)
+
+
 class SigmaZLaw(_FOSMCLaw):
     """FOSMC on the earlier arctan manifold sigma_z = chi_E + alpha1 atan(beta1 y), (3.48), [55].
 
@@ -124,38 +156,9 @@ class SigmaZLaw(_FOSMCLaw):
 
     name: ClassVar[str] = "sigma_z"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Parameters of the sigma_z law (SI; see module docstring for units)."""
+    Params: ClassVar[type[SigmaZLawParams]] = SigmaZLawParams
 
-        alpha1: float = param(
-            0.95, "-", "manifold gain; large-|y| intercept course alpha1 pi/2 rad", gt=0.0, le=1.0
-        )
-        beta1: float = param(
-            math.sqrt(math.pi) * 0.005,
-            "1/m",
-            "manifold curvature; slope of chi_E at y = 0 is alpha1 beta1 rad/m",
-            gt=0.0,
-            le=1.0,
-        )
-        k_z: float = param(0.42, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
-        eps_z: float = param(0.3, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
-        phi_max_rad: float = phi_max_param()
-        sigma_z_min: float = param(
-            0.15,
-            "rad",
-            "design-check only: |sigma| at the boundary-layer edge, as sigma_p_min",
-            gt=0.0,
-            le=math.pi,
-        )
-        v_uncertainty: float = v_uncertainty_param()
-        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
-        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'sigma_z'", ENVELOPE)
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: SigmaZLawParams | None = None) -> None:
         self.params = params if params is not None else self.Params()
 
     def _m(self, y_m: float) -> float:
@@ -170,6 +173,36 @@ class SigmaZLaw(_FOSMCLaw):
         return self.params.k_z, self.params.eps_z, self.params.phi_max_rad
 
 
+@dataclass(frozen=True)
+class SigmaPLawParams:
+    """Parameters of the sigma_p law, section 3.4 (SI; see module docstring for units)."""
+
+    alpha2: float = param(
+        0.95 * math.pi / 2.0,
+        "rad",
+        "manifold gain: large-|y| intercept course, |alpha2| <= pi/2",
+        gt=0.0,
+        le=math.pi / 2.0,
+    )
+    beta2: float = param(0.005, "1/m", "manifold curvature", gt=0.0, le=1.0)
+    k_p: float = param(0.42, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
+    eps_p: float = param(0.3, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
+    phi_max_rad: float = phi_max_param("roll reference bound, (3.20)")
+    sigma_p_min: float = param(
+        0.15,
+        "rad",
+        "design-check only: |sigma_p| at the boundary-layer edge, (3.16)-(3.18), (3.24)",
+        gt=0.0,
+        le=math.pi,
+    )
+    v_uncertainty: float = v_uncertainty_param()
+    v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+    v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'sigma_p'", ENVELOPE)
+
+
 class SigmaPLaw(_FOSMCLaw):
     """FOSMC on the erf manifold sigma_p = chi_E + alpha2 erf(beta2 y), (3.1)-(3.10).
 
@@ -180,36 +213,9 @@ class SigmaPLaw(_FOSMCLaw):
 
     name: ClassVar[str] = "sigma_p"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Parameters of the sigma_p law, section 3.4 (SI; see module docstring for units)."""
+    Params: ClassVar[type[SigmaPLawParams]] = SigmaPLawParams
 
-        alpha2: float = param(
-            0.95 * math.pi / 2.0,
-            "rad",
-            "manifold gain: large-|y| intercept course, |alpha2| <= pi/2",
-            gt=0.0,
-            le=math.pi / 2.0,
-        )
-        beta2: float = param(0.005, "1/m", "manifold curvature", gt=0.0, le=1.0)
-        k_p: float = param(0.42, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
-        eps_p: float = param(0.3, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
-        phi_max_rad: float = phi_max_param("roll reference bound, (3.20)")
-        sigma_p_min: float = param(
-            0.15,
-            "rad",
-            "design-check only: |sigma_p| at the boundary-layer edge, (3.16)-(3.18), (3.24)",
-            gt=0.0,
-            le=math.pi,
-        )
-        v_uncertainty: float = v_uncertainty_param()
-        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
-        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'sigma_p'", ENVELOPE)
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: SigmaPLawParams | None = None) -> None:
         self.params = params if params is not None else self.Params()
 
     def _m(self, y_m: float) -> float:
@@ -230,6 +236,42 @@ class SigmaPLaw(_FOSMCLaw):
         return self.params.k_p, self.params.eps_p, self.params.phi_max_rad
 
 
+@dataclass(frozen=True)
+class SigmaCLawParams:
+    """Parameters of the sigma_c law, section 3.4 (SI; see module docstring for units)."""
+
+    alpha3: float = param(
+        0.97 * math.pi / 2.0,
+        "rad",
+        "manifold gain: large-|y| intercept course, |alpha3| <= pi/2",
+        gt=0.0,
+        le=math.pi / 2.0,
+    )
+    beta3: float = param(
+        120.0,
+        "m",
+        "manifold half-value distance: chi_E = -alpha3/2 at |y| = beta3",
+        gt=0.0,
+        le=1e4,
+    )
+    k_c: float = param(0.35, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
+    eps_c: float = param(0.4, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
+    phi_max_rad: float = phi_max_param("roll reference bound, (3.43)")
+    sigma_c_min: float = param(
+        0.15,
+        "rad",
+        "design-check only: |sigma_c| at the boundary-layer edge, (3.40)-(3.41), (3.47)",
+        gt=0.0,
+        le=math.pi,
+    )
+    v_uncertainty: float = v_uncertainty_param()
+    v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+    v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'sigma_c'", ENVELOPE)
+
+
 class SigmaCLaw(_FOSMCLaw):
     """FOSMC on the rational manifold sigma_c = chi_E + alpha3 y / (|y| + beta3), (3.25)-(3.33).
 
@@ -240,42 +282,9 @@ class SigmaCLaw(_FOSMCLaw):
 
     name: ClassVar[str] = "sigma_c"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Parameters of the sigma_c law, section 3.4 (SI; see module docstring for units)."""
+    Params: ClassVar[type[SigmaCLawParams]] = SigmaCLawParams
 
-        alpha3: float = param(
-            0.97 * math.pi / 2.0,
-            "rad",
-            "manifold gain: large-|y| intercept course, |alpha3| <= pi/2",
-            gt=0.0,
-            le=math.pi / 2.0,
-        )
-        beta3: float = param(
-            120.0,
-            "m",
-            "manifold half-value distance: chi_E = -alpha3/2 at |y| = beta3",
-            gt=0.0,
-            le=1e4,
-        )
-        k_c: float = param(0.35, "-", "switching gain on u = tan(phi_ref)", ge=0.0, le=10.0)
-        eps_c: float = param(0.4, "rad", "boundary-layer width (unit of sigma)", gt=0.0, le=10.0)
-        phi_max_rad: float = phi_max_param("roll reference bound, (3.43)")
-        sigma_c_min: float = param(
-            0.15,
-            "rad",
-            "design-check only: |sigma_c| at the boundary-layer edge, (3.40)-(3.41), (3.47)",
-            gt=0.0,
-            le=math.pi,
-        )
-        v_uncertainty: float = v_uncertainty_param()
-        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
-        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'sigma_c'", ENVELOPE)
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: SigmaCLawParams | None = None) -> None:
         self.params = params if params is not None else self.Params()
 
     def _m(self, y_m: float) -> float:

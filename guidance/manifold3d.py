@@ -66,63 +66,64 @@ _isfinite = math.isfinite
 _FEEDFORWARD_MODES = ("manifold", "thesis", "none")
 
 
+@dataclass(frozen=True)
+class Manifold3DLawParams:
+    """Table 6.1 parameters (SI; see module docstring for units)."""
+
+    alpha: float = param(
+        0.9, "-", "manifold gain, (6.1); (6.3) asks alpha <= 1 - gamma/2", gt=0.0, le=1.0
+    )
+    beta: float = param(0.01, "1/m", "manifold curvature, (6.1)", gt=0.0, le=1.0)
+    gamma: float = param(
+        0.1,
+        "-",
+        "roll weight in the manifold (rad of chi_E per rad of phi), (6.1)",
+        gt=0.0,
+        lt=2.0,
+    )
+    k: float = param(
+        0.95,
+        "rad",
+        "switching gain on phi_E, (6.12), bounded below by (6.22)",
+        ge=0.0,
+        le=10.0,
+    )
+    eps: float = param(0.3, "rad", "boundary-layer width (unit of sigma), (6.28)", gt=0.0, le=10.0)
+    tau_s: float = param(
+        0.3, "s", "roll-loop time constant assumed by the law, (5.2)", gt=0.0, le=10.0
+    )
+    phi_max_rad: float = phi_max_param("roll bound, section 6.3.3")
+    feedforward: str = param(
+        "manifold",
+        "-",
+        "curved-path feed-forward: manifold (default, corrected), thesis (6.13), none",
+        choices=_FEEDFORWARD_MODES,
+    )
+    sigma_min: float = param(
+        0.15,
+        "rad",
+        "design-check only: |sigma| at the boundary-layer edge, section 6.4.1",
+        gt=0.0,
+        le=math.pi,
+    )
+    v_uncertainty: float = v_uncertainty_param(
+        "design-check only: relative ground-speed uncertainty, V~ = 1.1 V in (6.21)-(6.22)"
+    )
+    v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
+    v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'manifold3d'", ENVELOPE)
+
+
 class Manifold3DLaw:
     """Chapter 6 FOSMC roll-error law on sigma = chi_E + alpha atan(beta y) + gamma phi (6.1)."""
 
     name: ClassVar[str] = "manifold3d"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Table 6.1 parameters (SI; see module docstring for units)."""
+    Params: ClassVar[type[Manifold3DLawParams]] = Manifold3DLawParams
 
-        alpha: float = param(
-            0.9, "-", "manifold gain, (6.1); (6.3) asks alpha <= 1 - gamma/2", gt=0.0, le=1.0
-        )
-        beta: float = param(0.01, "1/m", "manifold curvature, (6.1)", gt=0.0, le=1.0)
-        gamma: float = param(
-            0.1,
-            "-",
-            "roll weight in the manifold (rad of chi_E per rad of phi), (6.1)",
-            gt=0.0,
-            lt=2.0,
-        )
-        k: float = param(
-            0.95,
-            "rad",
-            "switching gain on phi_E, (6.12), bounded below by (6.22)",
-            ge=0.0,
-            le=10.0,
-        )
-        eps: float = param(
-            0.3, "rad", "boundary-layer width (unit of sigma), (6.28)", gt=0.0, le=10.0
-        )
-        tau_s: float = param(
-            0.3, "s", "roll-loop time constant assumed by the law, (5.2)", gt=0.0, le=10.0
-        )
-        phi_max_rad: float = phi_max_param("roll bound, section 6.3.3")
-        feedforward: str = param(
-            "manifold",
-            "-",
-            "curved-path feed-forward: manifold (default, corrected), thesis (6.13), none",
-            choices=_FEEDFORWARD_MODES,
-        )
-        sigma_min: float = param(
-            0.15,
-            "rad",
-            "design-check only: |sigma| at the boundary-layer edge, section 6.4.1",
-            gt=0.0,
-            le=math.pi,
-        )
-        v_uncertainty: float = v_uncertainty_param(
-            "design-check only: relative ground-speed uncertainty, V~ = 1.1 V in (6.21)-(6.22)"
-        )
-        v_min_mps: float = v_min_param("design-check only: envelope minimum ground speed, (2.43)")
-        v_max_mps: float = v_max_param("design-check only: envelope maximum ground speed, (2.43)")
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'manifold3d'", ENVELOPE)
-
-    def __init__(self, params: Params | None = None) -> None:
+    def __init__(self, params: Manifold3DLawParams | None = None) -> None:
         self.params = params if params is not None else self.Params()
 
     def reset(self) -> None:

@@ -594,9 +594,10 @@ class PathManager:
         plan = self._plans[self._mission_index]
         seg = plan.segments[self._segment]
         is_line = isinstance(seg, _Line)
-        y, chi_r, curvature, dist, passed = (_line_geometry if is_line else _arc_geometry)(
-            seg, north_m, east_m
-        )
+        if isinstance(seg, _Line):
+            y, chi_r, curvature, dist, passed = _line_geometry(seg, north_m, east_m)
+        else:
+            y, chi_r, curvature, dist, passed = _arc_geometry(seg, north_m, east_m)
         v = math.hypot(vn_mps, ve_mps)
         if passed or dist <= self.switch_lead_s * v:
             nxt = self._segment + 1
@@ -606,8 +607,10 @@ class PathManager:
                 self._segment = nxt
                 seg = plan.segments[nxt]
                 is_line = isinstance(seg, _Line)
-                geo = _line_geometry if is_line else _arc_geometry
-                y, chi_r, curvature, dist, _ = geo(seg, north_m, east_m)
+                if isinstance(seg, _Line):
+                    y, chi_r, curvature, dist, _ = _line_geometry(seg, north_m, east_m)
+                else:
+                    y, chi_r, curvature, dist, _ = _arc_geometry(seg, north_m, east_m)
         chi = math.atan2(ve_mps, vn_mps) if v > 0.0 else chi_r
         chi_r_w = chi_r if -_PI < chi_r <= _PI else wrap_pi(chi_r)  # wrap_pi, in-range fast
         chi_e = chi - chi_r

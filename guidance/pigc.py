@@ -79,48 +79,51 @@ def pigc_a_b(
     return a, b
 
 
+@dataclass(frozen=True)
+class PIGCLawParams:
+    """Parameters of the Chapter 5 outer loop; defaults from Table 5.1 (SI)."""
+
+    alpha: float = param(0.95, "-", "manifold gain, (5.3)", gt=0.0, le=1.0)
+    beta: float = param(0.014, "1/m", "manifold slope, (5.3)", gt=0.0, le=1.0)
+    r1_rad: float = param(
+        math.radians(26.0),
+        "rad",
+        "twisting gain on s (roll error); Table 5.1 prints 26 (deg)",
+        ge=0.0,
+        le=math.pi / 2.0,
+    )
+    r2_rad: float = param(
+        math.radians(16.0),
+        "rad",
+        "twisting gain on s_dot (roll error); Table 5.1 prints 16 (deg)",
+        ge=0.0,
+        le=math.pi / 2.0,
+    )
+    tau_s: float = param(0.35, "s", "roll-loop lag of (5.1)", gt=0.0, le=10.0)
+    eps1: float = param(0.7, "rad", "boundary layer on s", gt=0.0, le=10.0)
+    eps2: float = param(0.1, "rad/s", "boundary layer on s_dot", gt=0.0, le=10.0)
+    k_circ: float = param(
+        6.0, "s", "circular-path proportional gain K_circ, (5.13)", ge=0.0, le=1000.0
+    )
+    phi_max_rad: float = phi_max_param("roll bound, section 5.2.1.1")
+    v_min_mps: float = v_min_param("envelope minimum ground speed of the design, (5.14)")
+    v_max_mps: float = v_max_param("envelope maximum ground speed of the design, (5.15)")
+    equivalent_control: bool = param(
+        True, "-", "include phi_E_eq = -a/b (5.10); false gives the pure twisting law"
+    )
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'pigc'", ENVELOPE)
+
+
 class PIGCLaw:
     """PIGC outer loop: equivalent control + real twisting + K_circ term, (5.12)/(5.13)."""
 
     name: ClassVar[str] = "pigc"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Parameters of the Chapter 5 outer loop; defaults from Table 5.1 (SI)."""
+    Params: ClassVar[type[PIGCLawParams]] = PIGCLawParams
 
-        alpha: float = param(0.95, "-", "manifold gain, (5.3)", gt=0.0, le=1.0)
-        beta: float = param(0.014, "1/m", "manifold slope, (5.3)", gt=0.0, le=1.0)
-        r1_rad: float = param(
-            math.radians(26.0),
-            "rad",
-            "twisting gain on s (roll error); Table 5.1 prints 26 (deg)",
-            ge=0.0,
-            le=math.pi / 2.0,
-        )
-        r2_rad: float = param(
-            math.radians(16.0),
-            "rad",
-            "twisting gain on s_dot (roll error); Table 5.1 prints 16 (deg)",
-            ge=0.0,
-            le=math.pi / 2.0,
-        )
-        tau_s: float = param(0.35, "s", "roll-loop lag of (5.1)", gt=0.0, le=10.0)
-        eps1: float = param(0.7, "rad", "boundary layer on s", gt=0.0, le=10.0)
-        eps2: float = param(0.1, "rad/s", "boundary layer on s_dot", gt=0.0, le=10.0)
-        k_circ: float = param(
-            6.0, "s", "circular-path proportional gain K_circ, (5.13)", ge=0.0, le=1000.0
-        )
-        phi_max_rad: float = phi_max_param("roll bound, section 5.2.1.1")
-        v_min_mps: float = v_min_param("envelope minimum ground speed of the design, (5.14)")
-        v_max_mps: float = v_max_param("envelope maximum ground speed of the design, (5.15)")
-        equivalent_control: bool = param(
-            True, "-", "include phi_E_eq = -a/b (5.10); false gives the pure twisting law"
-        )
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'pigc'", ENVELOPE)
-
-    def __init__(self, params: PIGCLaw.Params | None = None) -> None:
+    def __init__(self, params: PIGCLawParams | None = None) -> None:
         self.params = params if params is not None else PIGCLaw.Params()
 
     def reset(self) -> None:

@@ -67,53 +67,56 @@ def rta_sigma_dot(
     )
 
 
+@dataclass(frozen=True)
+class RTALawParams:
+    """Parameters of the Chapter 4 law; defaults from Table 4.1 and section 4.2.2 (SI)."""
+
+    alpha: float = param(
+        0.8, "-", "manifold gain; |alpha| <= 1 keeps |chi_E| < 90 deg, (4.5)", gt=0.0, le=1.0
+    )
+    beta: float = param(0.008, "1/m", "manifold slope, (4.5)", gt=0.0, le=1.0)
+    r1_rad: float = param(
+        math.radians(35.0),
+        "rad",
+        "twisting gain on s (roll reference); the thesis's 35 deg",
+        ge=0.0,
+        le=math.pi / 2.0,
+    )
+    r2_rad: float = param(
+        math.radians(10.0),
+        "rad",
+        "twisting gain on s_dot (roll reference); the thesis's 10 deg",
+        ge=0.0,
+        le=math.pi / 2.0,
+    )
+    tau_s: float = param(
+        0.4,
+        "s",
+        "roll-loop lag of (4.1); used by the design checker, (4.16)-(4.17)",
+        gt=0.0,
+        le=10.0,
+    )
+    eps1: float = param(0.20, "rad", "boundary layer on s, (4.18)", gt=0.0, le=10.0)
+    eps2: float = param(0.25, "rad/s", "boundary layer on s_dot, (4.18)", gt=0.0, le=10.0)
+    phi_max_rad: float = phi_max_param("roll reference bound, Table 4.1")
+    v_min_mps: float = v_min_param()
+    v_max_mps: float = v_max_param()
+    feedforward: bool = param(
+        True, "-", "add the curvature feed-forward atan(V chi_R_dot / g) of (4.19)"
+    )
+
+    def __post_init__(self) -> None:
+        validate(self, "guidance law 'rta'", ENVELOPE)
+
+
 class RTALaw:
     """Real-twisting guidance law with roll-lag model and feed-forward, eq. (4.19)."""
 
     name: ClassVar[str] = "rta"
 
-    @dataclass(frozen=True)
-    class Params:
-        """Parameters of the Chapter 4 law; defaults from Table 4.1 and section 4.2.2 (SI)."""
+    Params: ClassVar[type[RTALawParams]] = RTALawParams
 
-        alpha: float = param(
-            0.8, "-", "manifold gain; |alpha| <= 1 keeps |chi_E| < 90 deg, (4.5)", gt=0.0, le=1.0
-        )
-        beta: float = param(0.008, "1/m", "manifold slope, (4.5)", gt=0.0, le=1.0)
-        r1_rad: float = param(
-            math.radians(35.0),
-            "rad",
-            "twisting gain on s (roll reference); the thesis's 35 deg",
-            ge=0.0,
-            le=math.pi / 2.0,
-        )
-        r2_rad: float = param(
-            math.radians(10.0),
-            "rad",
-            "twisting gain on s_dot (roll reference); the thesis's 10 deg",
-            ge=0.0,
-            le=math.pi / 2.0,
-        )
-        tau_s: float = param(
-            0.4,
-            "s",
-            "roll-loop lag of (4.1); used by the design checker, (4.16)-(4.17)",
-            gt=0.0,
-            le=10.0,
-        )
-        eps1: float = param(0.20, "rad", "boundary layer on s, (4.18)", gt=0.0, le=10.0)
-        eps2: float = param(0.25, "rad/s", "boundary layer on s_dot, (4.18)", gt=0.0, le=10.0)
-        phi_max_rad: float = phi_max_param("roll reference bound, Table 4.1")
-        v_min_mps: float = v_min_param()
-        v_max_mps: float = v_max_param()
-        feedforward: bool = param(
-            True, "-", "add the curvature feed-forward atan(V chi_R_dot / g) of (4.19)"
-        )
-
-        def __post_init__(self) -> None:
-            validate(self, "guidance law 'rta'", ENVELOPE)
-
-    def __init__(self, params: RTALaw.Params | None = None) -> None:
+    def __init__(self, params: RTALawParams | None = None) -> None:
         self.params = params if params is not None else RTALaw.Params()
 
     def reset(self) -> None:

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 from autopilot.base import RollInput, RollOutput
@@ -28,6 +27,7 @@ from guidance.base import GuidanceInput, GuidanceOutput
 from guidance.path import PathOutput
 from sim.chain import CONSUME, MEASURE, Chain
 from sim.log import row_function
+from sim.outcome import Divergence, Flight, RunResult, SetupError
 from sim.plant import TRUTH_FIELDS
 from sim.sensors import (
     AhrsMeasurement,
@@ -38,10 +38,7 @@ from sim.sensors import (
 )
 
 if TYPE_CHECKING:
-    import pandas as pd
-
     from sim.context import RunContext
-    from sim.metrics import Metrics
     from sim.scenario import Scenario
 
 STALL_MARGIN = 0.85
@@ -55,47 +52,12 @@ SEED_MAX = 2**32 - 1
 keep to 32 bits so a seed is portable)."""
 
 
-@dataclass(frozen=True)
-class RunResult:
-    """What one run returns: its log, metrics and how it ended."""
-
-    log: pd.DataFrame
-    metrics: Metrics
-    status: str
-    """``completed``, ``diverged`` (left the envelope), ``crashed`` (an exception in the
-    chain) or ``interrupted`` (``stop()`` returned True); the log holds every step flown until
-    then."""
-    reason: str
-    """Why the run ended (``duration reached``, the divergence reason, ``interrupted at t =
-    X.XX s``)."""
-    seed: int
-    trim: Any = None
-
-
-class Divergence(RuntimeError):
-    """A run that left the flyable envelope; the message is the stated reason."""
-
-
-class SetupError(ValueError):
-    """The scenario validated but a piece of the chain refused it while being built (bad input:
-    the CLI exits 2 and writes nothing)."""
-
-
 class CommandSource(Protocol):
     """Open-loop replay: the surface commands of loop step ``k`` (e.g. from a flight log)."""
 
     def surface_commands(self, k: int) -> tuple[float, float, float, float]:
         """(delta_a_rad, delta_e_rad, delta_r_rad, throttle) for loop step ``k``."""
         ...
-
-
-@dataclass(frozen=True)
-class Flight:
-    """What :func:`fly` returns: the rows flown and how the flight ended."""
-
-    rows: list[tuple[Any, ...]]
-    status: str
-    reason: str
 
 
 # The records a log row is built from, in sim.log.RECORDS order, with their field layouts.
@@ -199,7 +161,14 @@ def fly(
     sw = plant.applied_wind_ned()  # the wind set for the previous step (the trim's at k = 0)
     consume, measure = CONSUME, MEASURE
     max_bank, stall_persist = MAX_BANK_RAD, STALL_PERSIST_S
-    ah = gp = ba = pi = pout = ginp = gout = None
+    # the latest sample of each sensor and the latest guidance records (set before first use)
+    ah: Any = None
+    gp: Any = None
+    ba: Any = None
+    pi: Any = None
+    pout: Any = None
+    ginp: Any = None
+    gout: Any = None
     status, reason = "completed", "duration reached"
     k = 0
     try:
@@ -265,6 +234,7 @@ def fly(
             lon = alt_command(_new(AltitudeInput, (alt_ref, ba[1], ba[2], a_theta, a_q, a_phi, dt)))
             throttle = spd_command(_new(AirspeedInput, (v_ref, v_meas, dt)))[0]
             rudder = yaw_command(_new(YawInput, (a_r, a_phi, v_meas, dt)))[0]
+            cmd: tuple[float, ...]
             if replay is None:
                 cmd = (rout[0], lon[0], rudder, throttle)
             else:
@@ -377,8 +347,10 @@ def run(
     surface commands open loop (:class:`CommandSource`). Bad ``seed`` or ``duration_s``:
     ``ValueError``; a chain that refuses the scenario: :class:`SetupError`.
     """
+    from sim.compiled import check_fresh
     from sim.context import RunContext  # the plant (jsbsim) only where a run needs it
 
+    check_fresh()  # a compiled build older than its sources would fly the old code
     seed, n_steps = check_run_inputs(scenario, seed, duration_s)
     ctx = context if context is not None else RunContext()
     plant, trim = ctx.trimmed_plant(scenario)

@@ -270,7 +270,7 @@ def _make_record(cls: type, values: tuple[float, ...]) -> Any:
     frozen-dataclass ``__init__`` (which sets each field through ``object.__setattr__``: 2.2 us
     for an AhrsMeasurement against 0.9 us here). The result is an ordinary instance of ``cls``:
     equal to ``cls(*values)`` and still frozen (tests/test_sensors.py checks both)."""
-    m = _new(cls)
+    m: Any = _new(cls)
     m.__dict__.update(zip(_FIELDS[cls], values, strict=True))
     return m
 

@@ -291,6 +291,7 @@ class WindField:
         ones set are not re-sent."""
         if self._shear is None:
             mean = self._mean0
+            assert mean is not None  # set at construction when there is no shear
             if self._last_mean is None:
                 plant.set_steady_wind_ned(*mean)
                 self._last_mean = mean

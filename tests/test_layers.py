@@ -96,6 +96,7 @@ def test_every_top_level_package_has_a_layer():
     packages |= {p.name for p in ROOT.iterdir() if p.is_dir() and any(p.glob("*.py"))}
     packages -= {"tests", "benchmarks", "build", ".ci"}
     packages -= {"aircraft"}  # a data package (the JSBSim model files), no code to layer
+    packages -= {"build_backend"}  # pip's build backend (pyproject.toml), never imported by us
     assert packages <= set(LAYERS), f"packages without a layer: {sorted(packages - set(LAYERS))}"
 
 

@@ -53,7 +53,13 @@ def _name(cls: type) -> str:
 
 
 def test_every_params_class_is_covered():
-    assert len([c for c in PARAMS_CLASSES if c.__qualname__.endswith(".Params")]) == 8 + 3 + 3
+    owners = (
+        [registry.law_class(n) for n in registry.names()]
+        + [roll_registry.roll_class(n) for n in roll_registry.roll_names()]
+        + [AltitudeHold, AirspeedHold, YawDamper]
+    )
+    assert len(owners) == 8 + 3 + 3
+    assert [o for o in owners if o.Params not in PARAMS_CLASSES] == []
 
 
 @pytest.mark.parametrize("cls", PARAMS_CLASSES, ids=_name)

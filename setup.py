@@ -1,0 +1,53 @@
+"""Builds the optional compiled modules when ``YAK54SIM_COMPILE=1`` (everything else about the
+package is in pyproject.toml). The default build is plain Python.
+
+The compiled modules are :data:`sim.compiled.HOT_MODULES`, compiled by mypyc from the same
+source files; ``-ffp-contract=off`` keeps the C compiler from fusing ``a * b + c`` into one
+rounding, so the compiled arithmetic is the interpreter's, bit for bit.
+"""
+
+from __future__ import annotations
+
+import ast
+import os
+import sys
+from pathlib import Path
+
+from setuptools import setup
+
+ROOT = Path(__file__).resolve().parent
+
+
+def _hot_modules() -> list[str]:
+    """HOT_MODULES from sim/compiled.py, read without importing the package."""
+    tree = ast.parse((ROOT / "sim" / "compiled.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.AnnAssign) and getattr(node.target, "id", "") == "HOT_MODULES":
+            return list(ast.literal_eval(node.value))
+    raise SystemExit("setup.py: sim/compiled.py has no HOT_MODULES")
+
+
+def _ext_modules() -> list:
+    if os.environ.get("YAK54SIM_COMPILE") != "1":
+        return []
+    if os.environ.get("_YAK54SIM_BUILD_REQUIRES") == "1":  # build_backend/backend.py
+        return []  # only listing what the build needs (mypy is not installed yet)
+    from mypyc.build import mypycify
+
+    sys.path.insert(0, str(ROOT))
+    from sim.compiled import write_manifest
+
+    modules = _hot_modules()
+    write_manifest(ROOT, modules)
+    paths = [str(Path(*m.split(".")).with_suffix(".py")) for m in modules]
+    exts = mypycify(
+        [*paths, "--ignore-missing-imports", "--follow-imports=silent"],
+        opt_level="3",
+        group_name="yak54sim_compiled",
+    )
+    for ext in exts:
+        ext.extra_compile_args = [*ext.extra_compile_args, "-ffp-contract=off"]
+    return exts
+
+
+setup(ext_modules=_ext_modules())

@@ -1,0 +1,148 @@
+"""The optional compiled build of the 50 Hz chain (issue 9): which modules it compiles, whether
+this process runs them compiled, and the guard against a compiled module older than its source.
+
+The default install is plain Python. ``YAK54SIM_COMPILE=1 pip install .`` (or ``-e .``) also
+compiles :data:`HOT_MODULES` with mypyc: the same source files, translated to C extension
+modules that Python imports in preference to the ``.py`` beside them. The arithmetic is the
+same IEEE double arithmetic in the same order and the same C library functions (``exp``,
+``atan2``, ``pow``) that CPython calls, and the build turns off the contraction of ``a * b + c``
+into fused multiply-adds (``-ffp-contract=off``), so a run writes the same bytes in both builds
+(``tests/test_compiled.py`` checks it in the compiled build; ``.ci/run`` builds and runs it).
+
+This module is plain Python in every build and imports only the standard library; ``setup.py``
+reads :data:`HOT_MODULES` from it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.abc
+import importlib.machinery
+import importlib.util
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+BUILD_ENV = "YAK54SIM_COMPILE"
+"""Environment variable: ``1`` at install time builds the compiled modules."""
+
+HOT_MODULES: tuple[str, ...] = (
+    "core.angles",
+    "guidance.path",
+    "guidance.fosmc",
+    "guidance.pigc",
+    "guidance.manifold3d",
+    "guidance.rta",
+    "guidance.baselines",
+    "autopilot.roll",
+    "autopilot.longitudinal",
+    "sim.sensors",
+    "sim.wind",
+    "sim.loop",
+)
+"""The modules of the loop's hot path that the compiled build compiles. Left out on purpose:
+``guidance.base`` and ``autopilot.base`` (their runtime-checkable Protocols cannot be compiled),
+``sim.plant`` (its time is in JSBSim), ``sim.log`` (the row builder is generated at run time)."""
+
+MANIFEST = "_compiled.json"
+"""Written beside this module by the compiled build: the SHA-256 of each compiled source."""
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class StaleBuildError(RuntimeError):
+    """A compiled module whose source file changed after it was compiled."""
+
+
+def source_path(module: str, root: Path = ROOT) -> Path:
+    """The ``.py`` file of one of :data:`HOT_MODULES` under ``root``."""
+    return root.joinpath(*module.split(".")).with_suffix(".py")
+
+
+def source_digest(path: Path) -> str:
+    """SHA-256 (hex) of a source file's bytes."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def write_manifest(root: Path, modules: Sequence[str] = HOT_MODULES) -> Path:
+    """Record the digest of each module's source under ``root`` (the build calls this)."""
+    path = root / "sim" / MANIFEST
+    digests = {m: source_digest(source_path(m, root)) for m in modules}
+    path.write_text(json.dumps(digests, indent=1, sort_keys=True) + "\n")
+    return path
+
+
+def _origin(module: str) -> str | None:
+    loaded = sys.modules.get(module)
+    if loaded is not None:
+        return getattr(loaded, "__file__", None)
+    spec = importlib.util.find_spec(module)
+    return spec.origin if spec is not None else None
+
+
+def compiled_modules() -> tuple[str, ...]:
+    """The :data:`HOT_MODULES` this process imports (or has imported) as extension modules."""
+    suffixes = tuple(importlib.machinery.EXTENSION_SUFFIXES)
+    return tuple(m for m in HOT_MODULES if (_origin(m) or "").endswith(suffixes))
+
+
+def stale_modules(root: Path = ROOT) -> list[str]:
+    """Compiled modules whose ``.py`` no longer has the digest recorded when it was compiled
+    (an edited law in an editable compiled install), or that have no record at all."""
+    compiled = compiled_modules()
+    if not compiled:
+        return []
+    manifest = root / "sim" / MANIFEST
+    try:
+        recorded = json.loads(manifest.read_text())
+    except (OSError, ValueError):
+        return list(compiled)
+    stale = []
+    for m in compiled:
+        src = source_path(m, root)
+        if src.exists() and recorded.get(m) != source_digest(src):
+            stale.append(m)
+    return stale
+
+
+_CHECKED = False
+
+
+def check_fresh() -> None:
+    """Raise :class:`StaleBuildError` if a compiled module is older than its source: the run
+    would fly the old code. Checked once per process (:func:`sim.loop.run` calls it)."""
+    global _CHECKED
+    if _CHECKED:
+        return
+    stale = stale_modules()
+    if stale:
+        files = ", ".join(str(source_path(m).relative_to(ROOT)) for m in stale)
+        raise StaleBuildError(
+            f"{files}: changed after the compiled build; rebuild it "
+            f"({BUILD_ENV}=1 pip install -e .) or remove the compiled modules "
+            "(pip install -e . builds plain Python)"
+        )
+    _CHECKED = True
+
+
+class _PureFinder(importlib.abc.MetaPathFinder):
+    """Finds :data:`HOT_MODULES` as their ``.py`` files, ignoring the compiled modules."""
+
+    def __init__(self, root: Path) -> None:
+        self.root = root
+
+    def find_spec(self, fullname, path=None, target=None):  # noqa: ANN001 - importlib's API
+        if fullname not in HOT_MODULES:
+            return None
+        return importlib.util.spec_from_file_location(fullname, source_path(fullname, self.root))
+
+
+def use_pure(root: Path = ROOT) -> None:
+    """Import :data:`HOT_MODULES` from their ``.py`` files in this process, even where the
+    compiled build is installed (the pure-Python side of the byte-identity test). Call it before
+    any of them is imported."""
+    loaded = [m for m in HOT_MODULES if m in sys.modules]
+    if loaded:
+        raise RuntimeError(f"use_pure() after {', '.join(loaded)} was imported")
+    sys.meta_path.insert(0, _PureFinder(root))

@@ -1,0 +1,176 @@
+"""The optional compiled build (sim.compiled): its guard against stale modules, and, where the
+build is installed, the same log bytes as plain Python for every law and roll autopilot.
+
+The byte-identity test needs the compiled build (``YAK54SIM_COMPILE=1 pip install -e .``);
+``.ci/run`` builds it in an environment of its own and runs this file there with
+``YAK54SIM_EXPECT_COMPILED=1``, which turns a missing build into a failure instead of a skip.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sim import compiled
+from sim.compiled import HOT_MODULES, StaleBuildError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+PERTURBED = {
+    "wind.turbulence.severity": "moderate",
+    "wind.shear": {"gradient_mps_per_m": 0.02, "reference_altitude_m": 150.0},
+    "wind.gusts": [
+        {"start_s": 5.0, "duration_s": 4.0, "amplitude_mps": 6.0, "from_deg": 90.0},
+        {"start_s": 12.0, "duration_s": 3.0, "amplitude_mps": 3.0, "vertical": True},
+    ],
+}
+
+
+def cases() -> list[tuple[str, str, dict, int, float | None]]:
+    """(name, scenario file, overrides, seed, duration_s): every shipped scenario whole, every
+    guidance law (with the STA autopilot, turbulence, shear and gusts) and every roll
+    autopilot (with sigma_p), 25 s each."""
+    from autopilot.registry import roll_names
+    from guidance.registry import names
+
+    out: list[tuple[str, str, dict, int, float | None]] = [
+        (p.stem, str(p), {}, 1, None) for p in sorted((ROOT / "scenarios").glob("*.yaml"))
+    ]
+    for law in names():
+        out.append(
+            (
+                f"law-{law}",
+                "scenarios/waypoints_sharp.yaml",
+                {**PERTURBED, "guidance.law": law},
+                2,
+                25.0,
+            )
+        )
+    for roll in roll_names():
+        out.append((f"roll-{roll}", "scenarios/loiter.yaml", {"autopilot.roll.law": roll}, 3, 25.0))
+    return out
+
+
+def log_digests() -> dict[str, str]:
+    """SHA-256 of the CSV text of each case's log, flown in this process."""
+    from sim.log import csv_text
+    from sim.loop import run
+    from sim.scenario import load_scenario, perturb
+
+    digests = {}
+    for name, path, overrides, seed, duration in cases():
+        sc = load_scenario(ROOT / path)
+        if overrides:
+            sc = perturb(sc, overrides)
+        result = run(sc, seed=seed, duration_s=duration)
+        text = csv_text(result.log) + f"{result.status}: {result.reason}\n"
+        digests[name] = hashlib.sha256(text.encode()).hexdigest()
+    return digests
+
+
+PURE_RUNNER = """
+import json, sys
+sys.path.insert(0, {tests!r})
+from sim.compiled import use_pure
+use_pure()
+import test_compiled
+print(json.dumps(test_compiled.log_digests()))
+"""
+
+
+@pytest.mark.slow
+def test_the_compiled_build_writes_the_bytes_of_plain_python():
+    expect = os.environ.get("YAK54SIM_EXPECT_COMPILED") == "1"
+    built = compiled.compiled_modules()
+    if not built:
+        if expect:
+            pytest.fail("YAK54SIM_EXPECT_COMPILED=1 but no module of HOT_MODULES is compiled")
+        pytest.skip("plain-Python install: .ci/run runs this test in the compiled build")
+    assert set(built) == set(HOT_MODULES), f"only {built} compiled"
+    mine = log_digests()
+    pure = subprocess.run(
+        [sys.executable, "-c", PURE_RUNNER.format(tests=str(ROOT / "tests"))],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    )
+    theirs = json.loads(pure.stdout.strip().splitlines()[-1])
+    assert sorted(mine) == sorted(theirs)
+    differ = [name for name in mine if mine[name] != theirs[name]]
+    assert not differ, f"compiled and plain-Python logs differ: {differ}"
+
+
+def test_use_pure_imports_the_source_files():
+    code = (
+        "from sim.compiled import use_pure, HOT_MODULES\n"
+        "use_pure()\n"
+        "import importlib\n"
+        "for m in HOT_MODULES:\n"
+        "    assert importlib.import_module(m).__file__.endswith('.py'), m\n"
+        "from sim.compiled import compiled_modules\n"
+        "print(compiled_modules())\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    assert out.stdout.strip() == "()"
+
+
+def test_use_pure_refuses_after_a_hot_module_is_imported():
+    code = "import sim.wind\nfrom sim.compiled import use_pure\nuse_pure()\n"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode != 0
+    assert "use_pure() after sim.wind was imported" in out.stderr
+
+
+def _fake_tree(tmp_path: Path) -> Path:
+    for m in HOT_MODULES:
+        p = compiled.source_path(m, tmp_path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(f"# {m}\n")
+    return tmp_path
+
+
+def test_a_source_edited_after_the_build_is_stale(tmp_path, monkeypatch):
+    root = _fake_tree(tmp_path)
+    compiled.write_manifest(root)
+    monkeypatch.setattr(compiled, "compiled_modules", lambda: ("guidance.pigc", "sim.wind"))
+    assert compiled.stale_modules(root) == []
+    compiled.source_path("guidance.pigc", root).write_text("# edited\n")
+    assert compiled.stale_modules(root) == ["guidance.pigc"]
+
+
+def test_a_compiled_module_without_a_record_is_stale(tmp_path, monkeypatch):
+    root = _fake_tree(tmp_path)
+    monkeypatch.setattr(compiled, "compiled_modules", lambda: ("sim.loop",))
+    assert compiled.stale_modules(root) == ["sim.loop"]  # no manifest at all
+
+
+def test_plain_python_is_never_stale(tmp_path, monkeypatch):
+    monkeypatch.setattr(compiled, "compiled_modules", lambda: ())
+    assert compiled.stale_modules(tmp_path) == []  # no manifest needed
+
+
+def test_check_fresh_names_the_stale_file_and_the_fix(monkeypatch):
+    monkeypatch.setattr(compiled, "_CHECKED", False)
+    monkeypatch.setattr(compiled, "stale_modules", lambda root=compiled.ROOT: ["guidance.pigc"])
+    with pytest.raises(StaleBuildError, match=r"guidance/pigc\.py: changed after the compiled"):
+        compiled.check_fresh()
+
+
+def test_setup_reads_the_same_hot_modules():
+    import ast
+
+    tree = ast.parse((ROOT / "setup.py").read_text())
+    assert any(isinstance(n, ast.FunctionDef) and n.name == "_hot_modules" for n in tree.body)
+    ns: dict = {"__file__": str(ROOT / "setup.py")}
+    src = (ROOT / "setup.py").read_text().split("def _ext_modules")[0]
+    exec(compile(src.replace("from setuptools import setup", ""), "setup.py", "exec"), ns)
+    assert tuple(ns["_hot_modules"]()) == HOT_MODULES
