@@ -39,11 +39,13 @@ HOT_MODULES: tuple[str, ...] = (
     "autopilot.longitudinal",
     "sim.sensors",
     "sim.wind",
+    "sim.log_row",
     "sim.loop",
 )
 """The modules of the loop's hot path that the compiled build compiles. Left out on purpose:
 ``guidance.base`` and ``autopilot.base`` (their runtime-checkable Protocols cannot be compiled),
-``sim.plant`` (its time is in JSBSim), ``sim.log`` (the row builder is generated at run time)."""
+``sim.plant`` (its time is in JSBSim). ``sim.log_row`` is the log row builder that
+``yak54sim docs`` generates from ``sim.log.COLUMNS``."""
 
 MANIFEST = "_compiled.json"
 """Written beside this module by the compiled build: the SHA-256 of each compiled source."""

@@ -17,7 +17,9 @@ always ``step / rate``; nothing accumulates ``t += dt``. Controllers see only me
 
 from __future__ import annotations
 
+import gc
 import math
+import warnings
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -26,7 +28,7 @@ from autopilot.longitudinal import AirspeedInput, AltitudeInput, AltitudeOutput,
 from guidance.base import GuidanceInput, GuidanceOutput
 from guidance.path import PathOutput
 from sim.chain import CONSUME, MEASURE, Chain
-from sim.log import row_function
+from sim.log import layout_digest, row_function, row_module
 from sim.outcome import Divergence, Flight, RunResult, SetupError
 from sim.plant import TRUTH_FIELDS
 from sim.sensors import (
@@ -78,8 +80,31 @@ _LAYOUTS: dict[str, tuple[str, ...]] = {
     "altitude_hold": AltitudeOutput._fields,
     "command": ("delta_a_rad", "delta_e_rad", "delta_r_rad", "throttle"),
 }
-_ROW = row_function(_LAYOUTS)
-"""The log row of one loop step, generated once from sim.log.COLUMNS."""
+
+
+def row_module_text() -> str:
+    """The text of the generated module ``sim/log_row.py`` (``yak54sim docs`` writes it)."""
+    return row_module(_LAYOUTS)
+
+
+def _row_builder() -> Callable[..., tuple[Any, ...]]:
+    """The generated module's ``row`` when it matches the layouts; otherwise (a column table
+    edited without regenerating) the same function built here, with a warning: the log is
+    right either way, the generated module is only faster where it is compiled."""
+    from sim import log_row
+
+    if log_row.DIGEST == layout_digest(_LAYOUTS):
+        return log_row.row
+    warnings.warn(
+        "sim/log_row.py is stale (regenerate it with `yak54sim docs`); building the row "
+        "function at import instead",
+        stacklevel=2,
+    )
+    return row_function(_LAYOUTS)
+
+
+_ROW = _row_builder()
+"""The log row of one loop step, generated from sim.log.COLUMNS (sim/log_row.py)."""
 
 _new = tuple.__new__  # a NamedTuple record from all its fields (autopilot.base.new_record)
 _isfinite = math.isfinite
@@ -171,6 +196,11 @@ def fly(
     gout: Any = None
     status, reason = "completed", "duration reached"
     k = 0
+    # No cyclic garbage collection during the flight: the loop makes only acyclic records (they
+    # are freed by reference counting), and a collection would scan the growing log for nothing
+    # (3-5 % of the compiled loop). Restored as it was on the way out, whatever happens.
+    collecting = gc.isenabled()
+    gc.disable()
     try:
         for k in range(n_steps):
             if stop is not None and stop():
@@ -295,6 +325,9 @@ def fly(
         status, reason = "diverged", f"{type(exc).__name__} at t = {k * dt:.2f} s: {exc}"
     except Exception as exc:  # a defect, not a flight outcome: keep the log, say where
         status, reason = "crashed", f"{type(exc).__name__} at t = {k * dt:.2f} s: {exc}"
+    finally:
+        if collecting:
+            gc.enable()
     return Flight(rows, status, reason)
 
 

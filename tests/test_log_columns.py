@@ -322,3 +322,22 @@ def test_csv_writer_gives_pandas_bytes(noisy):
     empty = df.iloc[:0]
     assert csv_text(empty) == empty.to_csv(index=False, float_format="%.10g", na_rep="")
     assert isinstance(pd.read_csv(__import__("io").StringIO(csv_text(df))), pd.DataFrame)
+
+
+def test_a_stale_generated_row_module_falls_back_to_the_built_function(monkeypatch):
+    import warnings
+
+    import sim.log_row
+    import sim.loop
+
+    fresh = sim.loop._row_builder()
+    assert fresh is sim.log_row.row  # the generated module matches the layouts
+    monkeypatch.setattr(sim.log_row, "DIGEST", "0" * 64)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        built = sim.loop._row_builder()
+    assert built is not sim.log_row.row
+    assert any("sim/log_row.py is stale" in str(w.message) for w in caught)
+    records = [tuple(range(100 * i, 100 * i + 30)) for i in range(15)]
+    records[8] = (*records[8][:7], "arc", *records[8][8:])  # the path record's segment
+    assert built(*records) == fresh(*records)

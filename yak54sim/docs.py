@@ -24,6 +24,8 @@ PAGES: dict[str, str] = {
     "docs/flight-log-format.md": "yak54sim.flight.format:markdown_doc",
     "docs/sweeps.md": "yak54sim.sweep.doc:markdown",
     "docs/summary-format.md": "yak54sim.run:summary_markdown",
+    # not a page: the loop's log row builder as a module (compiled in the compiled build)
+    "sim/log_row.py": "sim.loop:row_module_text",
     # the comparison table only (between its markers), from the committed docs/validation.md
     "README.md": "yak54sim.reproduce.readme:readme_text",
 }
