@@ -24,20 +24,33 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Protocol
 
 from autopilot.base import RollInput, RollOutput
-from autopilot.longitudinal import AirspeedInput, AltitudeInput, AltitudeOutput, YawInput
+from autopilot.longitudinal import (
+    AirspeedHold,
+    AirspeedInput,
+    AltitudeHold,
+    AltitudeInput,
+    AltitudeOutput,
+    YawDamper,
+    YawInput,
+)
 from guidance.base import GuidanceInput, GuidanceOutput
-from guidance.path import PathOutput
+from guidance.path import PathManager, PathOutput
 from sim.chain import CONSUME, MEASURE, Chain
 from sim.log import layout_digest, row_function, row_module
 from sim.outcome import Divergence, Flight, RunResult, SetupError
 from sim.plant import TRUTH_FIELDS
 from sim.sensors import (
+    Ahrs,
     AhrsMeasurement,
+    Airspeed,
     AirspeedMeasurement,
+    Baro,
     BaroMeasurement,
+    Gps,
     GpsMeasurement,
     measurement_fields,
 )
+from sim.wind import WindField
 
 if TYPE_CHECKING:
     from sim.context import RunContext
@@ -158,19 +171,21 @@ def fly(
     dt = chain.dt_ctrl_s
     dt_guid = chain.dt_guid_s
     control_hz = chain.control_hz
-    sensors, wind, path, law = chain.sensors, chain.wind, chain.path, chain.law
-    ahrs, gps, baro, pitot_sensor = sensors.ahrs, sensors.gps, sensors.baro, sensors.airspeed
-    ahrs_measure, ahrs_consume = ahrs.measure, ahrs.consume
-    gps_push, gps_measure, gps_consume = gps.push_values, gps.measure, gps.consume
-    baro_measure, baro_consume = baro.measure, baro.consume
-    pitot_measure, pitot_consume = pitot_sensor.measure, pitot_sensor.consume
-    wind_update = wind.update
-    path_update, path_geometry = path.update, path.geometry
-    law_command = law.command
+    # The parts of the chain with one implementation, as typed locals whose methods are called
+    # directly: the compiled build makes those native calls on unboxed floats. The law and the
+    # roll autopilot can be anyone's (registries): called through their bound methods.
+    sensors = chain.sensors
+    ahrs: Ahrs = sensors.ahrs
+    gps: Gps = sensors.gps
+    baro: Baro = sensors.baro
+    pitot_sensor: Airspeed = sensors.airspeed
+    wind: WindField = chain.wind
+    path: PathManager = chain.path
+    alt_hold: AltitudeHold = chain.altitude_hold
+    spd_hold: AirspeedHold = chain.airspeed_hold
+    yaw_damper: YawDamper = chain.yaw_damper
+    law_command = chain.law.command
     roll_command = chain.roll.command
-    alt_command = chain.altitude_hold.command
-    spd_command = chain.airspeed_hold.command
-    yaw_command = chain.yaw_damper.command
     alt_ref, v_ref = chain.altitude_ref_m, chain.airspeed_ref_mps
     refs = (alt_ref, v_ref)
     read_truth = plant.truth
@@ -187,10 +202,10 @@ def fly(
     consume, measure = CONSUME, MEASURE
     max_bank, stall_persist = MAX_BANK_RAD, STALL_PERSIST_S
     # the latest sample of each sensor and the latest guidance records (set before first use)
-    ah: Any = None
-    gp: Any = None
-    ba: Any = None
-    pi: Any = None
+    ah: tuple[float, ...] = ()
+    gp: tuple[float, ...] = ()
+    ba: tuple[float, ...] = ()
+    pi: tuple[float, ...] = ()
     pout: Any = None
     ginp: Any = None
     gout: Any = None
@@ -234,36 +249,38 @@ def fly(
 
             # sensors that tick at this step (every sample at a loop step is read)
             if tick_ahrs:
-                ah = ahrs_measure(step, phi, th, psi, p, q, r, vn, ve, vd)
+                ah = ahrs.measure(step, phi, th, psi, p, q, r, vn, ve, vd)
             if lagged and (tick_push or k == 0):
-                gps_push(step, n, e, alt, vn, ve)
+                gps.push_values(step, n, e, alt, vn, ve)
             if tick_gps:
-                gp = gps_measure(step, n, e, alt, vn, ve)
+                gp = gps.measure(step, n, e, alt, vn, ve)
             if tick_baro:
-                ba = baro_measure(step, alt, vd)
+                ba = baro.measure(step, alt, vd)
             if tick_pitot:
-                pi = pitot_measure(step, vt)
+                pi = pitot_sensor.measure(step, vt)
             a_phi, a_theta, a_p, a_q, a_r = ah[1], ah[2], ah[4], ah[5], ah[6]
             v_meas = pi[1]
 
             # wind over the coming step; the log adds JSBSim's own turbulence (the part of its
             # total wind we did not set; zero unless the milspec/tustin models run), one step old
-            ws = wind_update(plant, t, alt, vt, dt)
+            ws = wind.update(plant, t, alt, vt, dt)
             wl = (ws[0] + (wnt - sw[0]), ws[1] + (wet - sw[1]), ws[2] + (wdt - sw[2]))
             sw = ws
 
             # outer loop on the guidance ticks (GPS-limited data)
             if tick_guidance:
-                pout = path_update(gp[1], gp[2], gp[4], gp[5], t)
+                pout = path.update(gp[1], gp[2], gp[4], gp[5], t)
                 ginp = pout.guidance_input(a_phi, dt_guid)
                 gout = law_command(ginp)
-            true_path = path_geometry(n, e, vn, ve)
+            true_path = path.geometry(n, e, vn, ve)
 
             # inner loops at the control rate
             rout = roll_command(_new(RollInput, (gout[0], a_phi, a_p, dt, v_meas)))
-            lon = alt_command(_new(AltitudeInput, (alt_ref, ba[1], ba[2], a_theta, a_q, a_phi, dt)))
-            throttle = spd_command(_new(AirspeedInput, (v_ref, v_meas, dt)))[0]
-            rudder = yaw_command(_new(YawInput, (a_r, a_phi, v_meas, dt)))[0]
+            lon = alt_hold.command(
+                _new(AltitudeInput, (alt_ref, ba[1], ba[2], a_theta, a_q, a_phi, dt))
+            )
+            throttle = spd_hold.command(_new(AirspeedInput, (v_ref, v_meas, dt)))[0]
+            rudder = yaw_damper.command(_new(YawInput, (a_r, a_phi, v_meas, dt)))[0]
             cmd: tuple[float, ...]
             if replay is None:
                 cmd = (rout[0], lon[0], rudder, throttle)
@@ -298,23 +315,23 @@ def fly(
                 if read:  # (without a read, no sensor below uses the values it is handed)
                     (n, e, _, alt, vn, ve, vd, _, _, vt, phi, th, psi, p, q, r, *_) = read_truth()
                 if ev_ahrs == consume:
-                    ahrs_consume()
+                    ahrs.consume()
                 elif ev_ahrs == measure:
-                    ah = ahrs_measure(x, phi, th, psi, p, q, r, vn, ve, vd)
+                    ah = ahrs.measure(x, phi, th, psi, p, q, r, vn, ve, vd)
                 if ev_push:
-                    gps_push(x, n, e, alt, vn, ve)
+                    gps.push_values(x, n, e, alt, vn, ve)
                 if ev_gps == consume:
-                    gps_consume()
+                    gps.consume()
                 elif ev_gps == measure:
-                    gp = gps_measure(x, n, e, alt, vn, ve)
+                    gp = gps.measure(x, n, e, alt, vn, ve)
                 if ev_baro == consume:
-                    baro_consume()
+                    baro.consume()
                 elif ev_baro == measure:
-                    ba = baro_measure(x, alt, vd)
+                    ba = baro.measure(x, alt, vd)
                 if ev_pitot == consume:
-                    pitot_consume()
+                    pitot_sensor.consume()
                 elif ev_pitot == measure:
-                    pi = pitot_measure(x, vt)
+                    pi = pitot_sensor.measure(x, vt)
             for _ in range(tail):
                 fdm_run()
             if progress is not None and (k + 1) % control_hz == 0:
