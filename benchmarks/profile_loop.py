@@ -51,6 +51,7 @@ _PARTS = (
     ("autopilot/longitudinal.py", None, "holds + yaw damper"),
     ("sim/log.py", None, "log row"),
     ("<sim.log.row_function>", None, "log row"),
+    ("sim/log_row.py", None, "log row"),
 )
 _OUTSIDE = (
     ("_trim", "setup: trim"),
