@@ -9,8 +9,9 @@ Measured in one process, medians of ``--repeat`` interleaved rounds, millisecond
   only), chain build;
 * the wrap-up of a 60 s loiter: log frame, metrics, CSV text (ours and pandas' ``to_csv``: the
   same bytes), figures (``analysis.plots.save_figures``);
-* the loop of the same run, for scale: the fixed cost in a worker (load + warm trim + chain)
-  as a share of it (goal: < 10 %).
+* the loop of the same run and the whole warm ``run()`` (no files), for scale: the fixed cost in
+  a worker (load + warm trim + chain) as a share of the whole run (goal: < 10 %) and of the
+  loop.
 
 ``--trim-only`` times ``Plant().reset(InitialConditions())`` alone, which the code before and
 after the trim's rework both have (PYTHONPATH at an older checkout gives its figure).
@@ -83,7 +84,7 @@ def main(argv: list[str] | None = None) -> None:
     from sim.chain import Chain
     from sim.context import RunContext
     from sim.log import csv_text, frame
-    from sim.loop import check_run_inputs, fly
+    from sim.loop import check_run_inputs, fly, run
     from sim.metrics import compute
     from sim.plant import Plant
     from sim.scenario import load_scenario
@@ -109,6 +110,10 @@ def main(argv: list[str] | None = None) -> None:
         t0 = time.perf_counter()
         flight = fly(chain, plant, n_steps)
         add(f"loop ({args.duration:g} s)", 1e3 * (time.perf_counter() - t0))
+        add(
+            "whole run, warm (run(..., context))",
+            _ms(lambda: run(sc, duration_s=args.duration, context=warm), 1),
+        )
         t0 = time.perf_counter()
         df = frame(flight.rows)
         add("log frame", 1e3 * (time.perf_counter() - t0))
@@ -130,10 +135,12 @@ def main(argv: list[str] | None = None) -> None:
         print(f"  {k:40s} {v:8.1f}")
     fixed = med["trim warm (load + establish)"] + med["chain build"]
     loop = med[f"loop ({args.duration:g} s)"]
+    whole = med["whole run, warm (run(..., context))"]
     print(
         f"  fixed cost in a warm worker (load + establish + chain) = {fixed:.1f} ms = "
-        f"{100 * fixed / loop:.1f} % of the loop (goal < 10 %); with frame and metrics "
-        f"{100 * (fixed + med['log frame'] + med['metrics']) / loop:.1f} %"
+        f"{100 * fixed / whole:.1f} % of the whole warm run (goal < 10 %), "
+        f"{100 * fixed / loop:.1f} % of the loop; with frame and metrics "
+        f"{100 * (fixed + med['log frame'] + med['metrics']) / loop:.1f} % of the loop"
     )
 
 

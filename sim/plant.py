@@ -257,6 +257,25 @@ def dead_zone_inverse(position: float, half_width: float = SERVO_DEAD_ZONE_RAD) 
     return 0.0
 
 
+_WELL_FORMED: set[tuple[str, int, int]] = set()
+"""(path, size, mtime_ns) of model files found well-formed in this process."""
+
+
+def _check_well_formed(model_file: Path) -> None:
+    """:class:`ModelFileError` naming the file if it is not well-formed XML (JSBSim's own
+    message for that is unhelpful). A file is parsed once per process for as long as its size
+    and modification time stay the same: a sweep worker loads the same model for every run."""
+    st = model_file.stat()
+    key = (str(model_file), st.st_size, st.st_mtime_ns)
+    if key in _WELL_FORMED:
+        return
+    try:
+        ET.parse(model_file)
+    except ET.ParseError as exc:
+        raise ModelFileError(f"aircraft file {model_file} is not well-formed XML: {exc}") from exc
+    _WELL_FORMED.add(key)
+
+
 @contextlib.contextmanager
 def _captured_output() -> Iterator[list[str]]:
     """Capture C-level stdout/stderr (JSBSim's console) into a list of one string."""
@@ -321,12 +340,7 @@ class Plant:
                 f"aircraft file {model_file} not found (aircraft_root={self.aircraft_root}, "
                 f"model={model!r})"
             )
-        try:
-            ET.parse(model_file)
-        except ET.ParseError as exc:
-            raise ModelFileError(
-                f"aircraft file {model_file} is not well-formed XML: {exc}"
-            ) from exc
+        _check_well_formed(model_file)
 
         self._model_file = model_file
         self._cy0 = cy0

@@ -355,6 +355,15 @@ def test_malformed_model_file(tmp_path):
         Plant(aircraft_root=root)
 
 
+def test_a_model_file_broken_after_a_good_load_is_checked_again(tmp_path):
+    root = _copy_model(tmp_path)
+    Plant(aircraft_root=root)  # well-formed: remembered for this size and modification time
+    f = root / "yak54" / "yak54.xml"
+    f.write_text(f.read_text().replace("</metrics>", "</metrix>"))
+    with pytest.raises(ModelFileError, match="not well-formed"):
+        Plant(aircraft_root=root)
+
+
 def test_model_rejected_by_jsbsim(tmp_path):
     root = _copy_model(tmp_path)
     f = root / "yak54" / "yak54.xml"
