@@ -11,6 +11,7 @@ converters return the overrides in SI.
 from __future__ import annotations
 
 import difflib
+import functools
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -33,9 +34,11 @@ HOLDS: dict[str, tuple[type, str]] = {
 """Hold key -> (Params dataclass, how its errors name it)."""
 
 
+@functools.cache
 def hold_base(key: str) -> Any:
     """The hold's Params the YAK-54 flies before scenario overrides: the airframe-neutral
-    defaults of autopilot/ with the gains tuned on the plant (sim/airframe.py)."""
+    defaults of autopilot/ with the gains tuned on the plant (sim/airframe.py). A frozen
+    record of constants: built once per process (every scenario and chain asks for it)."""
     cls, what = HOLDS[key]
     return apply_overrides(cls(), YAK54_HOLD_GAINS.get(key, {}), what)
 
