@@ -124,6 +124,12 @@ _isfinite = math.isfinite
 _fsum_fast = sum  # a finite sum of the state means no NaN or inf in it (unless it overflows)
 
 
+_EventTuple = tuple[int, int, bool, int, bool, int, int, int]
+"""sim.chain.Event as (offset, run, read, ahrs, push, gps, baro, pitot)."""
+_PhaseTuple = tuple[bool, bool, bool, bool, bool, bool, tuple[_EventTuple, ...], int]
+"""sim.chain.Phase as (ahrs, push, gps, baro, pitot, guidance, events, tail)."""
+
+
 def _non_finite_reason(t_s: float) -> str:
     return f"non-finite plant state at t = {t_s:.2f} s"
 
@@ -148,8 +154,9 @@ def fly(
     checked once per loop step; ``progress(k, n)`` is called every second of simulated time.
     """
     schedule = chain.schedule
-    # the pattern as plain tuples (unpacked once per step: cheaper than attribute reads)
-    phases = [
+    # the pattern as plain tuples (unpacked once per step: cheaper than attribute reads), typed
+    # so the compiled build unpacks them into C values
+    phases: list[_PhaseTuple] = [
         (
             ph.ahrs,
             ph.push,
@@ -188,7 +195,7 @@ def fly(
     roll_command = chain.roll.command
     alt_ref, v_ref = chain.altitude_ref_m, chain.airspeed_ref_mps
     refs = (alt_ref, v_ref)
-    read_truth = plant.truth
+    read_truth: Callable[[], tuple[float, ...]] = plant.truth
     fdm_run = plant.fdm.run
     set_controls = plant.set_controls
     replay = commands.surface_commands if commands is not None else None
@@ -225,7 +232,7 @@ def fly(
             t = k * dt
             (tick_ahrs, tick_push, tick_gps, tick_baro, tick_pitot, tick_guidance, events,
              tail) = phases[k % n_pattern]  # fmt: skip
-            tr = read_truth()
+            tr: tuple[float, ...] = read_truth()
             (n, e, _, alt, vn, ve, vd, _, crs, vt, phi, th, psi, p, q, r, alpha, _, _, _, _, _,
              _, wnt, wet, wdt) = tr  # fmt: skip
             # the checks of the truth that end a run, once per loop step

@@ -174,3 +174,19 @@ def test_setup_reads_the_same_hot_modules():
     src = (ROOT / "setup.py").read_text().split("def _ext_modules")[0]
     exec(compile(src.replace("from setuptools import setup", ""), "setup.py", "exec"), ns)
     assert tuple(ns["_hot_modules"]()) == HOT_MODULES
+
+
+def test_the_front_door_refuses_a_stale_build_before_any_job(monkeypatch, capsys):
+    from yak54sim import cli
+    from yak54sim.exit_codes import FAILED
+
+    def stale() -> None:
+        raise StaleBuildError("guidance/pigc.py: changed after the compiled build; rebuild it")
+
+    monkeypatch.setattr(compiled, "check_fresh", stale)
+    monkeypatch.setattr(sys, "argv", ["run-scenario", "scenarios/loiter.yaml"])
+    assert cli.main(["run", "scenarios/loiter.yaml", "--out", "/nonexistent/x"]) == FAILED
+    assert cli.run_scenario_main() == FAILED
+    err = capsys.readouterr().err
+    assert "yak54sim: error: guidance/pigc.py: changed after the compiled build" in err
+    assert "run-scenario: error: guidance/pigc.py" in err

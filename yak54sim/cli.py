@@ -16,7 +16,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from yak54sim.exit_codes import BAD_INPUT, EPILOG
+from yak54sim.exit_codes import BAD_INPUT, EPILOG, FAILED
 
 # name -> (module with ``main(argv, prog) -> int``, one-line description)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
@@ -87,12 +87,29 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return BAD_INPUT
+    if not _build_is_fresh("yak54sim"):
+        return FAILED
     module = importlib.import_module(SUBCOMMANDS[name][0])
     return int(module.main(rest, prog=f"yak54sim {name}"))
+
+
+def _build_is_fresh(prog: str) -> bool:
+    """False, with the message, when the compiled build (sim.compiled) holds a module whose
+    source changed since it was built: every job would fly the old code."""
+    from sim.compiled import StaleBuildError, check_fresh
+
+    try:
+        check_fresh()
+    except StaleBuildError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return False
+    return True
 
 
 def run_scenario_main() -> int:
     """Console entry point ``run-scenario`` (the design card's name for ``yak54sim run``)."""
     from yak54sim.run import main as run_main
 
+    if not _build_is_fresh("run-scenario"):
+        return FAILED
     return int(run_main(sys.argv[1:], prog="run-scenario"))
