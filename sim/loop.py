@@ -17,7 +17,6 @@ always ``step / rate``; nothing accumulates ``t += dt``. Controllers see only me
 
 from __future__ import annotations
 
-import gc
 import math
 import warnings
 from collections.abc import Callable
@@ -218,11 +217,6 @@ def fly(
     gout: Any = None
     status, reason = "completed", "duration reached"
     k = 0
-    # No cyclic garbage collection during the flight: the loop makes only acyclic records (they
-    # are freed by reference counting), and a collection would scan the growing log for nothing
-    # (3-5 % of the compiled loop). Restored as it was on the way out, whatever happens.
-    collecting = gc.isenabled()
-    gc.disable()
     try:
         for k in range(n_steps):
             if stop is not None and stop():
@@ -349,9 +343,6 @@ def fly(
         status, reason = "diverged", f"{type(exc).__name__} at t = {k * dt:.2f} s: {exc}"
     except Exception as exc:  # a defect, not a flight outcome: keep the log, say where
         status, reason = "crashed", f"{type(exc).__name__} at t = {k * dt:.2f} s: {exc}"
-    finally:
-        if collecting:
-            gc.enable()
     return Flight(rows, status, reason)
 
 

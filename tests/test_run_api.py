@@ -206,21 +206,3 @@ def test_a_nan_in_the_plant_state_stops_the_run_with_a_reason():
     assert res.status == "diverged"
     assert res.reason == "non-finite plant state at t = 1.00 s"
     assert len(res.log) == 50
-
-
-def test_fly_restores_the_garbage_collector_as_it_found_it():
-    import gc
-
-    from sim.loop import run
-    from sim.scenario import load_scenario
-
-    sc = load_scenario(ROOT / "scenarios" / "loiter.yaml")
-    assert gc.isenabled()
-    run(sc, duration_s=0.2)
-    assert gc.isenabled()
-    gc.disable()
-    try:
-        run(sc, duration_s=0.2)
-        assert not gc.isenabled()
-    finally:
-        gc.enable()
