@@ -22,6 +22,7 @@ after the trim's rework both have (PYTHONPATH at an older checkout gives its fig
 from __future__ import annotations
 
 import argparse
+import gc
 import statistics
 import subprocess
 import sys
@@ -35,6 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def _ms(fn, repeat: int) -> float:
     out = []
     for _ in range(repeat):
+        gc.collect()  # as bench_loop: no collection of earlier parts' garbage inside a timing
         t0 = time.perf_counter()
         fn()
         out.append(time.perf_counter() - t0)
@@ -107,6 +109,7 @@ def main(argv: list[str] | None = None) -> None:
         chain = Chain(sc, trim, seed)
         chain.wind.configure(plant)
         add("chain build", 1e3 * (time.perf_counter() - t0))
+        gc.collect()
         t0 = time.perf_counter()
         flight = fly(chain, plant, n_steps)
         add(f"loop ({args.duration:g} s)", 1e3 * (time.perf_counter() - t0))
@@ -114,6 +117,7 @@ def main(argv: list[str] | None = None) -> None:
             "whole run, warm (run(..., context))",
             _ms(lambda: run(sc, duration_s=args.duration, context=warm), 1),
         )
+        gc.collect()
         t0 = time.perf_counter()
         df = frame(flight.rows)
         add("log frame", 1e3 * (time.perf_counter() - t0))
