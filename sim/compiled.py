@@ -122,8 +122,8 @@ def check_fresh() -> None:
         files = ", ".join(str(source_path(m).relative_to(ROOT)) for m in stale)
         raise StaleBuildError(
             f"{files}: changed after the compiled build; rebuild it "
-            f"({BUILD_ENV}=1 pip install -e .) or remove the compiled modules "
-            "(pip install -e . builds plain Python)"
+            f"({BUILD_ENV}=1 pip install -e .) or go back to plain Python "
+            "(python -m sim.compiled clean)"
         )
     _CHECKED = True
 
@@ -148,3 +148,51 @@ def use_pure(root: Path = ROOT) -> None:
     if loaded:
         raise RuntimeError(f"use_pure() after {', '.join(loaded)} was imported")
     sys.meta_path.insert(0, _PureFinder(root))
+
+
+def extension_files(root: Path = ROOT) -> list[Path]:
+    """The compiled build's files under ``root`` (an editable checkout): each hot module's
+    extension beside its source, the shared library of the group, and the manifest."""
+    out: list[Path] = []
+    for m in HOT_MODULES:
+        src = source_path(m, root)
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            out.extend(p for p in [src.with_name(src.stem + suffix)] if p.exists())
+    out.extend(sorted(root.glob("yak54sim_compiled__mypyc*")))
+    manifest = root / "sim" / MANIFEST
+    if manifest.exists():
+        out.append(manifest)
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m sim.compiled [status|clean]``: which hot modules this environment imports
+    compiled (and which are stale), or remove the compiled build from an editable checkout
+    (``pip install -e .`` does not delete extension modules an earlier build left in the
+    tree, and Python would go on importing them)."""
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m sim.compiled", description=main.__doc__)
+    ap.add_argument("action", nargs="?", choices=("status", "clean"), default="status")
+    args = ap.parse_args(argv)
+    if args.action == "clean":
+        files = extension_files()
+        for f in files:
+            f.unlink()
+            print(f"removed {f}")
+        if not files:
+            print(f"no compiled build under {ROOT}")
+        return 0
+    built = compiled_modules()
+    print(f"compiled: {len(built)} of {len(HOT_MODULES)} hot modules" + (":" if built else ""))
+    for m in built:
+        print(f"  {m}")
+    stale = stale_modules()
+    if stale:
+        print("stale (source changed since the build): " + ", ".join(stale))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -9,6 +9,7 @@ The byte-identity test needs the compiled build (``YAK54SIM_COMPILE=1 pip instal
 from __future__ import annotations
 
 import hashlib
+import importlib.machinery
 import json
 import os
 import subprocess
@@ -190,3 +191,29 @@ def test_the_front_door_refuses_a_stale_build_before_any_job(monkeypatch, capsys
     err = capsys.readouterr().err
     assert "yak54sim: error: guidance/pigc.py: changed after the compiled build" in err
     assert "run-scenario: error: guidance/pigc.py" in err
+
+
+def test_clean_finds_the_build_files_of_an_editable_checkout(tmp_path):
+    root = _fake_tree(tmp_path)
+    so = importlib.machinery.EXTENSION_SUFFIXES[0]
+    made = [
+        compiled.source_path("guidance.pigc", root).with_name("pigc" + so),
+        compiled.source_path("sim.loop", root).with_name("loop" + so),
+        root / ("yak54sim_compiled__mypyc" + so),
+        compiled.write_manifest(root),
+    ]
+    for f in made[:3]:
+        f.write_bytes(b"")
+    (root / "sim" / ("plant" + so)).write_bytes(b"")  # not a hot module: not ours to remove
+    assert sorted(compiled.extension_files(root)) == sorted(made)
+
+
+def test_status_in_this_environment():
+    out = subprocess.run(
+        [sys.executable, "-m", "sim.compiled", "status"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert out.returncode == 0, out.stderr
+    assert f"of {len(HOT_MODULES)} hot modules" in out.stdout
