@@ -8,7 +8,6 @@ rounding, so the compiled arithmetic is the interpreter's, bit for bit.
 
 from __future__ import annotations
 
-import ast
 import os
 import sys
 from pathlib import Path
@@ -18,15 +17,6 @@ from setuptools import setup
 ROOT = Path(__file__).resolve().parent
 
 
-def _hot_modules() -> list[str]:
-    """HOT_MODULES from sim/compiled.py, read without importing the package."""
-    tree = ast.parse((ROOT / "sim" / "compiled.py").read_text())
-    for node in tree.body:
-        if isinstance(node, ast.AnnAssign) and getattr(node.target, "id", "") == "HOT_MODULES":
-            return list(ast.literal_eval(node.value))
-    raise SystemExit("setup.py: sim/compiled.py has no HOT_MODULES")
-
-
 def _ext_modules() -> list:
     if os.environ.get("YAK54SIM_COMPILE") != "1":
         return []
@@ -34,12 +24,11 @@ def _ext_modules() -> list:
         return []  # only listing what the build needs (mypy is not installed yet)
     from mypyc.build import mypycify
 
-    sys.path.insert(0, str(ROOT))
-    from sim.compiled import write_manifest
+    sys.path.insert(0, str(ROOT))  # sim.compiled imports only the standard library
+    from sim.compiled import HOT_MODULES, write_manifest
 
-    modules = _hot_modules()
-    write_manifest(ROOT, modules)
-    paths = [str(Path(*m.split(".")).with_suffix(".py")) for m in modules]
+    write_manifest(ROOT, HOT_MODULES)
+    paths = [str(Path(*m.split(".")).with_suffix(".py")) for m in HOT_MODULES]
     exts = mypycify(
         [*paths, "--ignore-missing-imports", "--follow-imports=silent"],
         opt_level="3",

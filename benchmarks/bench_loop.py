@@ -104,13 +104,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--repeat", type=int, default=7, help="interleaved rounds (median)")
     ap.add_argument("--scenario", nargs="+", default=["loiter", "pigc"])
     args = ap.parse_args(argv)
-    from sim.compiled import HOT_MODULES, compiled_modules
+    from sim.compiled import build_label
 
-    n_compiled = len(compiled_modules())
-    print(
-        f"build: {'compiled' if n_compiled else 'plain Python'} "
-        f"({n_compiled} of {len(HOT_MODULES)} hot modules compiled; sim.compiled)"
-    )
+    print(f"build: {build_label()}")
     for label, sc in scenarios(args.scenario):
         seed, n_steps = check_run_inputs(sc, None, args.duration)
         n_ctrl = sc.rates.physics_hz // sc.rates.control_hz

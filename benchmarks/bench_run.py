@@ -66,13 +66,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--trim-only", action="store_true")
     args = ap.parse_args(argv)
-    from sim.compiled import HOT_MODULES, compiled_modules
+    from sim.compiled import build_label
 
-    n_compiled = len(compiled_modules())
-    print(
-        f"build: {'compiled' if n_compiled else 'plain Python'} "
-        f"({n_compiled} of {len(HOT_MODULES)} hot modules compiled; sim.compiled)"
-    )
+    print(f"build: {build_label()}")
     if args.trim_only:
         trim_only(args.repeat)
         return

@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> None:
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from bench_loop import scenarios, time_bare, time_loop
 
-    from sim.compiled import HOT_MODULES, compiled_modules
+    from sim.compiled import build_label
     from sim.loop import check_run_inputs
 
     label, sc = scenarios(["loiter"])[0]
@@ -140,9 +140,7 @@ def main(argv: list[str] | None = None) -> None:
         parts = book(raw)
     total = sum(parts.values())
     us_loop = 1e6 * statistics.median(loop)
-    n = len(compiled_modules())
-    build = f"compiled ({n} of {len(HOT_MODULES)} hot modules)" if n else "plain Python"
-    print(f"{label}; build: {build}; {total} samples in the loop")
+    print(f"{label}; build: {build_label()}; {total} samples in the loop")
     print(f"{'per 50 Hz step':44s} {'us':>6s} {'share':>7s}")
     print(f"{'bare JSBSim run() x4 (reference)':44s} {1e6 * statistics.median(bare):6.1f}")
     print(f"{'loop total':44s} {us_loop:6.1f} {'100 %':>7s}")

@@ -89,6 +89,12 @@ def compiled_modules() -> tuple[str, ...]:
     return tuple(m for m in HOT_MODULES if (_origin(m) or "").endswith(suffixes))
 
 
+def build_label() -> str:
+    """Which build this process runs, for the benchmarks' and ``status``'s first line."""
+    n = len(compiled_modules())
+    return f"{'compiled' if n else 'plain Python'} ({n} of {len(HOT_MODULES)} hot modules compiled)"
+
+
 def stale_modules(root: Path = ROOT) -> list[str]:
     """Compiled modules whose ``.py`` no longer has the digest recorded when it was compiled
     (an edited law in an editable compiled install), or that have no record at all."""
@@ -184,7 +190,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"no compiled build under {ROOT}")
         return 0
     built = compiled_modules()
-    print(f"compiled: {len(built)} of {len(HOT_MODULES)} hot modules" + (":" if built else ""))
+    print(f"build: {build_label()}")
     for m in built:
         print(f"  {m}")
     stale = stale_modules()

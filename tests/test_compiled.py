@@ -166,17 +166,6 @@ def test_check_fresh_names_the_stale_file_and_the_fix(monkeypatch):
         compiled.check_fresh()
 
 
-def test_setup_reads_the_same_hot_modules():
-    import ast
-
-    tree = ast.parse((ROOT / "setup.py").read_text())
-    assert any(isinstance(n, ast.FunctionDef) and n.name == "_hot_modules" for n in tree.body)
-    ns: dict = {"__file__": str(ROOT / "setup.py")}
-    src = (ROOT / "setup.py").read_text().split("def _ext_modules")[0]
-    exec(compile(src.replace("from setuptools import setup", ""), "setup.py", "exec"), ns)
-    assert tuple(ns["_hot_modules"]()) == HOT_MODULES
-
-
 def test_the_front_door_refuses_a_stale_build_before_any_job(monkeypatch, capsys):
     from yak54sim import cli
     from yak54sim.exit_codes import FAILED
