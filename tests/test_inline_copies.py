@@ -9,13 +9,16 @@ compares the two exactly (``float.hex``: the sign of zero counts), over the help
 ``AirspeedHold.command`` (2) and ``YawDamper.command``. The hot path's two-argument ``min`` and
 ``max`` are written as the comparisons the builtins make (a builtin call costs more than the
 comparison): ``sat``, ``turn_lift_factor``, ``dryden_sigma_scale``, the Dryden and yaw damper
-airspeed floors and the pitot's floor at zero are held to the builtins here, NaN included.
+airspeed floors, the pitot's floor at zero and the plant's throttle clamps
+(``Plant.set_controls``, ``Plant._set_shaped_controls``) are held to the builtins here, NaN
+included.
 Where the method calls the helper (``turn_lift_factor`` in ``AltitudeHold.command``,
 ``dryden_sigma_scale`` in ``DrydenTurbulence.step``) the helper's own tests test what runs.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -44,6 +47,7 @@ from guidance.fosmc import SigmaCLaw, SigmaPLaw, SigmaZLaw
 from guidance.path import PathManager, Waypoints, _Line, _line_geometry
 from yak54sim.core.angles import wrap_pi
 from yak54sim.core.constants import G_MPS2
+from yak54sim.sim.plant import Plant
 from yak54sim.sim.sensors import Airspeed, AirspeedParams
 from yak54sim.sim.wind import FT, DrydenTurbulence, dryden_sigma_scale
 
@@ -372,3 +376,33 @@ def test_the_dryden_airspeed_floor_is_the_builtin(airspeed, height, seed, direct
     x.append(sig_w * math.sqrt(1.0 - a * a) * n[2])
     c, s = math.cos(direction), math.sin(direction)
     assert same(out, (c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]))
+
+
+class _Setters:
+    """Stands in for a Plant in its command methods: records what they hand JSBSim's four
+    command setters (``_cmd_setters``), and shapes with ``shape`` (``_shape``)."""
+
+    def __init__(self, shape) -> None:
+        self.sent: list[float] = [math.nan] * 4
+        self._cmd_setters = tuple(functools.partial(self.sent.__setitem__, i) for i in range(4))
+        self._shape = shape
+
+
+@settings(max_examples=500, deadline=None)
+@given(throttle=_ANY)
+def test_the_throttle_clamps_are_the_builtins(throttle):
+    """Plant.set_controls clamps the throttle to min(1.0, max(0.0, throttle)); the shaped
+    path clamps it so before the shaping too (the loop's command, every step)."""
+    seen: list[float] = []
+
+    def shape(a: float, e: float, r: float, t: float) -> tuple[float, float, float, float]:
+        seen.append(t)
+        return a, e, r, t
+
+    fake = _Setters(shape)
+    Plant.set_controls(fake, 0.0, 0.0, 0.0, throttle)
+    assert same(fake.sent[3], min(1.0, max(0.0, throttle)))
+    Plant._set_shaped_controls(fake, 0.1, -0.2, 0.3, throttle)
+    assert same(seen[0], min(1.0, max(0.0, throttle)))
+    assert same(fake.sent[3], min(1.0, max(0.0, seen[0])))
+    assert fake.sent[:3] == [0.1, -0.2, 0.3]
