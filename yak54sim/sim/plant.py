@@ -41,7 +41,7 @@ from importlib import resources
 from pathlib import Path
 
 from yak54sim.core.constants import G0_MPS2, KT_MPS, LBF_N, SLUG_FT2_KGM2
-from yak54sim.sim.aircraft import SIDECAR, Airframe, AirframeError, read_sidecar
+from yak54sim.sim.aircraft import CHANNELS, SIDECAR, Airframe, AirframeError, read_sidecar
 from yak54sim.sim.plant_model import (
     ALPHA_STALL_RAD,
     CL_MAX,
@@ -273,14 +273,10 @@ def servo_system_xml(airframe: Airframe) -> str:
     span = airframe.throttle_span_rad
     lines = ['<?xml version="1.0"?>', "<!-- written by yak54sim (sim/plant.py, servo.add) -->"]
     lines.append(f'<system name="{SERVO_SYSTEM}">')
-    for name, ch in zip(
-        ("aileron", "elevator", "rudder", "throttle"), airframe.channels, strict=True
-    ):
+    for name, ch in zip(CHANNELS, airframe.channels, strict=True):
         if name != "throttle":
             lines.append(f'  <property value="0.0">{ch.command}</property>')
-    for name, ch in zip(
-        ("aileron", "elevator", "rudder", "throttle"), airframe.channels, strict=True
-    ):
+    for name, ch in zip(CHANNELS, airframe.channels, strict=True):
         src = ch.command
         lines.append(f'  <channel name="{name}-servo">')
         if name == "throttle":
@@ -619,9 +615,7 @@ class Plant:
         af = self.airframe
         keys = [
             f"channels.{ch}.{k}"
-            for ch, channel in zip(
-                ("aileron", "elevator", "rudder", "throttle"), af.channels, strict=True
-            )
+            for ch, channel in zip(CHANNELS, af.channels, strict=True)
             for k in ("command", "position", "servo_in", "servo_out")
             if getattr(channel, k) == name
         ]
