@@ -33,8 +33,8 @@ values it returns are already scaled (degrees, m, m/s as ArduPilot documents the
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -42,22 +42,22 @@ import numpy as np
 
 from yak54sim.flight import format as fmt
 from yak54sim.flight import vehicle as veh
-from yak54sim.flight.finishing import finish, sidecar_extras
+from yak54sim.flight.finishing import finish, import_result
 from yak54sim.flight.geo import ne_from_latlon, valid_latlon
 from yak54sim.flight.imported import (
-    DEFAULT_THROWS_DEG,
     Build,
     Channel,
     Columns,
     ImportResult,
     LogImportError,
+    check_parameter_name,
     checked_origin,
-    file_sha256,
     messages_of,
     parameters,
     row_times,
     run_channels,
     set_home,
+    surface_throws,
 )
 from yak54sim.flight.resample import latest
 from yak54sim.flight.segments import FIXED_WING
@@ -157,7 +157,7 @@ def import_dataflash(
     """Read ``path`` with pymavlink and map it to the flight-log format (see the module text).
     ``channels``: surface -> output channel, the commands then from RCOU's PWM."""
     path = Path(path)
-    throws = {**DEFAULT_THROWS_DEG, **(throws_deg or {})}
+    throws = surface_throws(throws_deg)
     msgs, printed, counts = _collect(path, messages_of(CHANNELS, "MSG", "PARM"))
     notes = [f"{printed} (records it could not read are left out)"] if printed else []
     said = f"; {printed}" if printed else ""
@@ -182,7 +182,8 @@ def _imported(
     channels: Mapping[str, int] | None = None,
     counts: Mapping[str, int] | None = None,
 ) -> ImportResult:
-    _check_parameter_list(path, msgs["PARM"])
+    for r in msgs["PARM"]:
+        check_parameter_name(path, r.get("Name", ""), "PARM Name")
     params = parameters(((r.get("Name", ""), r.get("Value")) for r in msgs["PARM"]), "PARM", notes)
     firmware = next(
         (str(r["Message"]) for r in msgs["MSG"] if str(r.get("Message", "")).startswith("Ardu")),
@@ -209,43 +210,19 @@ def _imported(
     log = _Log(msgs, params, plane, quadplane, firmware, dict(channels or {}), dict(counts or {}))
     run_channels(CHANNELS, log, b)
     frame, segments = finish(b, "MODE.ModeNum in AUTO, RTL, LOITER, GUIDED,")
-    side = fmt.Sidecar(
-        origin=fmt.Origin(lat_deg=b.origin[0], lon_deg=b.origin[1], alt_msl_m=b.origin[2]),
-        source=fmt.Source(kind="ardupilot-dataflash", file=path.name, sha256=file_sha256(path)),
+    return import_result(
+        b,
+        frame,
+        segments,
+        kind="ardupilot-dataflash",
+        rows=timing,
+        start_utc=_start_utc(log, b),
         firmware=firmware,
         vehicle=("ArduPlane quadplane" if quadplane else "ArduPlane") if plane else "",
-        time_offset_s=float(grid[0]),
-        start_utc=_start_utc(log, b),
-        surface_throws_deg={k: float(v) for k, v in throws.items()},
-        notes=notes,
         vehicle_type="MAV_TYPE_FIXED_WING" if plane else "",
         autopilot="MAV_AUTOPILOT_ARDUPILOTMEGA",
-        airframe=airframe,  # type: ignore[arg-type]
-        rows=timing,
-        columns={k: v for k, v in b.columns.sources.items() if k != "t_s"},
-        segments=segments,
-        **sidecar_extras(b, frame),
+        airframe=airframe,
     )
-    return ImportResult(
-        frame=frame, sidecar=side, found=b.found, notes=tuple(notes), mission_seq=b.mission_seq
-    )
-
-
-def _check_parameter_list(path: Path, parm: list[dict[str, Any]]) -> None:
-    """Refuse a corrupt parameter list (exit 2): a PARM whose Name is not a parameter name
-    (1-16 printable characters, no spaces)."""
-    for r in parm:
-        name = r.get("Name", "")
-        if not isinstance(name, str) or not name or not name.isprintable() or " " in name:
-            raise LogImportError(
-                f"{path}: corrupt parameter list: PARM Name {str(name)[:20]!r} is not a "
-                "parameter name (1-16 printable characters, no spaces)"
-            )
-        if len(name) > 16:
-            raise LogImportError(
-                f"{path}: corrupt parameter list: PARM Name {name[:20]!r}... is longer than 16 "
-                "characters"
-            )
 
 
 def _start_utc(log: _Log, b: Build) -> str:
@@ -288,6 +265,11 @@ class _Log:
 
     def __getitem__(self, kind: str) -> list[dict[str, Any]]:
         return self.msgs.get(kind, [])
+
+
+def _rcou_pwm(rcou: list[dict[str, Any]], ch: int) -> np.ndarray:
+    """Output ``ch``'s PWM in each RCOU record (field ``C{ch}``)."""
+    return _arr(rcou, f"C{ch}")
 
 
 def _put(b: Build, name: str, rows: list[dict[str, Any]], v: np.ndarray, source: str) -> None:
@@ -374,27 +356,28 @@ def _commands(log: _Log, b: Build) -> None:
     if log.channels or not aetr:
         _rcou_commands(log, b)
         return
-    ta, te, tr = (math.radians(b.throws[k]) for k in ("aileron", "elevator", "rudder"))
-    for name, f, sign, throw, what in (
-        ("delta_a_cmd_rad", "Ail", 1.0, ta, "AETR.Ail / 4500 x aileron throw"),
-        ("delta_e_cmd_rad", "Elev", -1.0, te, "-AETR.Elev / 4500 x elevator throw"),
-        ("delta_r_cmd_rad", "Rudd", -1.0, tr, "-AETR.Rudd / 4500 x rudder throw"),
-    ):
-        v = _arr(aetr, f) / FULL_SCALE * throw
-        _put(b, name, aetr, v if sign > 0 else -v, what)
+    b.put_surfaces(
+        _arr(aetr, "TimeUS") * 1e-6,
+        (_arr(aetr, f) / FULL_SCALE for f in ("Ail", "Elev", "Rudd")),
+        (
+            "AETR.Ail / 4500 x aileron throw",
+            "-AETR.Elev / 4500 x elevator throw",
+            "-AETR.Rudd / 4500 x rudder throw",
+        ),
+    )
     _put(b, "throttle_cmd", aetr, _arr(aetr, "Thr") / 100.0, "AETR.Thr / 100")
     b.found["commands"] = "AETR"
 
 
 def _rcou_commands(log: _Log, b: Build) -> None:
-    """RCOU Cn (PWM) as normalized commands, the channels as the tlog importer maps them."""
+    """RCOU Cn (PWM) as commands (:func:`yak54sim.flight.vehicle.put_output_commands`); a
+    ``--channels`` output that RCOU lacks is refused."""
     rcou = log["RCOU"]
     if not rcou:
         if log.channels:
             raise LogImportError(f"{b.path}: --channels: the log has no RCOU (no output PWM)")
         b.notes.append("no AETR or RCOU messages: no surface commands")
         return
-    channels, how = veh.surface_channels(log.params, log.channels)
     lacking = [(k, ch) for k, ch in log.channels.items() if f"C{ch}" not in rcou[0]]
     if lacking:
         have = [k[1:] for k in rcou[0] if k.startswith("C") and k[1:].isdigit()]
@@ -403,31 +386,15 @@ def _rcou_commands(log: _Log, b: Build) -> None:
             + ", ".join(f"{k}={ch}" for k, ch in lacking)
             + f": the log has no such output (RCOU has C{', C'.join(have)})"
         )
-    defaults = [k for k, v in how.items() if v == "ArduPlane's default"]
-    if defaults:
-        b.notes.append(
-            "no output map in the parameters for " + ", ".join(defaults) + ": ArduPlane's "
-            "defaults used; give the aircraft's own with --channels"
-        )
-    throws = {k: math.radians(b.throws[k]) for k in ("aileron", "elevator", "rudder")}
-    for col, surface, sign in (
-        ("delta_a_cmd_rad", "aileron", 1.0),
-        ("delta_e_cmd_rad", "elevator", -1.0),
-        ("delta_r_cmd_rad", "rudder", -1.0),
-    ):
-        ch = channels.get(surface)
-        if ch is None or f"C{ch}" not in rcou[0]:
-            continue
-        lo, trim, hi, rev = veh.ardupilot_range(log.params, ch)
-        cmd = veh.normalized_command(_arr(rcou, f"C{ch}"), lo, trim, hi, rev)
-        src = f"RCOU.C{ch} ({how[surface]}; PWM {lo:g}/{trim:g}/{hi:g}, sign {rev:+g})"
-        _put(b, col, rcou, sign * cmd * throws[surface], f"{src} x {'+' if sign > 0 else '-'}throw")
-    ch = channels.get("throttle")
-    if ch is not None and f"C{ch}" in rcou[0]:
-        lo, _, hi, _ = veh.ardupilot_range(log.params, ch)
-        thr = np.clip(veh.pwm_fraction(_arr(rcou, f"C{ch}"), lo, hi), 0.0, 1.0)
-        _put(b, "throttle_cmd", rcou, thr, f"RCOU.C{ch} ({how['throttle']}; PWM)")
-    b.found["commands"] = "RCOU (" + ", ".join(f"{k} C{v}" for k, v in channels.items()) + ")"
+    veh.put_output_commands(
+        b,
+        log.params,
+        log.channels,
+        _arr(rcou, "TimeUS") * 1e-6,
+        partial(_rcou_pwm, rcou),
+        lambda ch: f"RCOU.C{ch}" if f"C{ch}" in rcou[0] else None,
+        "RCOU",
+    )
 
 
 def _airspeed(log: _Log, b: Build) -> None:
@@ -494,7 +461,9 @@ def _flight_mode(log: _Log, b: Build) -> None:
         b.notes.append("no MODE messages: the flight mode is unknown")
     b.flight = np.full(n, FIXED_WING, dtype=object)
     if log.quadplane:
-        b.flight = _quadplane_state(log, b)
+        rcou = log["RCOU"]
+        t = _arr(rcou, "TimeUS") * 1e-6 if rcou else np.array([])
+        b.flight = veh.quadplane_flight(b, log.params, t, partial(_rcou_pwm, rcou), "RCOU")
 
 
 def _land_detector(log: _Log, b: Build) -> None:
@@ -505,22 +474,6 @@ def _land_detector(log: _Log, b: Build) -> None:
         t = _arr(stat, "TimeUS") * 1e-6
         b.hold("in_air", t, _arr(stat, "isFlying"), "STAT.isFlying")
         b.found["land detector"] = "STAT.isFlying"
-
-
-def _quadplane_state(log: _Log, b: Build) -> np.ndarray:
-    """A quadplane's flight state per row (:func:`yak54sim.flight.vehicle.quadplane_state`)
-    from its Q modes and the lift motors in RCOU."""
-    rcou = log["RCOU"]
-    t = _arr(rcou, "TimeUS") * 1e-6 if rcou else np.array([])
-
-    def pwm_of(ch: int) -> np.ndarray:
-        return _arr(rcou, f"C{ch}")
-
-    assert b.modes is not None
-    state, found = veh.quadplane_state(log.params, b.modes, b.rows_t, t, pwm_of, "RCOU", b.notes)
-    if found:
-        b.found["vtol state"] = found
-    return state
 
 
 def _home(log: _Log, b: Build) -> None:
@@ -550,7 +503,6 @@ def _mission(log: _Log, b: Build) -> None:
 
     cmd = log["CMD"]
     t_rel = b.rows_t - float(b.rows_t[0])
-    b.mission_version = np.zeros(b.rows_t.size)
     if not cmd:
         b.notes.append("no CMD messages: no mission in the log")
         return

@@ -1,18 +1,16 @@
-"""The finishing step every importer ends with (:func:`finish`): the automatic-flight column,
+"""The finishing steps every importer ends with: :func:`finish` (the automatic-flight column,
 the land detector's held state, the climb rate, the phases cut where the mission's landing
-sequence begins and where a new mission was uploaded, the notes; and the sidecar's home,
-mission and summary (:func:`sidecar_extras`). Kept apart from :mod:`yak54sim.flight.imported`,
-which the mission and summary modules build on."""
+sequence begins and where a new mission was uploaded, the notes), then :func:`import_result`
+(the sidecar, with its home, mission and summary, and the result). Kept apart from
+:mod:`yak54sim.flight.imported`, which the mission and summary modules build on."""
 
 from __future__ import annotations
-
-from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from yak54sim.flight import format as fmt
-from yak54sim.flight.imported import Build, flight_phase_notes
+from yak54sim.flight.imported import Build, ImportResult, file_sha256, flight_phase_notes
 from yak54sim.flight.mission import landing_start_seq
 from yak54sim.flight.summary import log_summary
 
@@ -88,7 +86,6 @@ def finish(b: Build, automatic_source: str) -> tuple[pd.DataFrame, list[fmt.Flig
         b.in_air = air > 0.5
     frame = b.columns.frame()
     climb, _ = _climb_mps(frame)
-    version = b.mission_version if b.mission_version is not None else np.zeros(n)
     segments = find_segments(
         PhaseInputs(
             t_s=frame["t_s"].to_numpy(float),
@@ -98,7 +95,7 @@ def finish(b: Build, automatic_source: str) -> tuple[pd.DataFrame, list[fmt.Flig
             automatic=b.automatic,
             climb_mps=climb,
             approach=approach_rows(b),
-            mission_version=np.asarray(version, float),
+            mission_version=b.mission_version,
         )
     )
     b.notes.extend(flight_phase_notes(frame))
@@ -106,10 +103,53 @@ def finish(b: Build, automatic_source: str) -> tuple[pd.DataFrame, list[fmt.Flig
     return frame, segments
 
 
-def sidecar_extras(b: Build, frame: pd.DataFrame) -> dict[str, Any]:
-    """The sidecar's home, mission and summary (:mod:`yak54sim.flight.summary`)."""
-    return {
-        "home": b.home,
-        "mission": b.mission,
-        "summary": log_summary(b, frame),
-    }
+def import_result(
+    b: Build,
+    frame: pd.DataFrame,
+    segments: list[fmt.FlightSegment],
+    *,
+    kind: str,
+    rows: fmt.RowTiming,
+    start_utc: str,
+    firmware: str,
+    vehicle: str,
+    vehicle_type: str,
+    autopilot: str,
+    airframe: str,
+) -> ImportResult:
+    """The import's result (after :func:`finish`): the sidecar, with the origin, the source
+    file (``kind``) and its digest, what the log says of the vehicle, the rows' timing and each
+    column's source, the phases, the throws, the notes, home, the mission and the summary
+    (:func:`yak54sim.flight.summary.log_summary`); and the frame with what the channel readers
+    found."""
+    assert b.origin is not None
+    path = b.path
+    side = fmt.Sidecar(
+        origin=fmt.Origin(lat_deg=b.origin[0], lon_deg=b.origin[1], alt_msl_m=b.origin[2]),
+        source=fmt.Source(
+            kind=kind, file=path.name, sha256=file_sha256(path) if path.is_file() else ""
+        ),
+        firmware=firmware,
+        vehicle=vehicle,
+        time_offset_s=float(b.rows_t[0]),
+        start_utc=start_utc,
+        surface_throws_deg={k: float(v) for k, v in b.throws.items()},
+        notes=b.notes,
+        vehicle_type=vehicle_type,
+        autopilot=autopilot,
+        airframe=airframe,  # type: ignore[arg-type]
+        rows=rows,
+        columns=dict(b.columns.sources),
+        segments=segments,
+        home=b.home,
+        mission=b.mission,
+        summary=log_summary(b, frame),
+    )
+    return ImportResult(
+        frame=frame,
+        sidecar=side,
+        found=b.found,
+        notes=tuple(b.notes),
+        targets=tuple(b.targets),
+        mission_seq=b.mission_seq,
+    )

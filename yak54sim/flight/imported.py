@@ -43,6 +43,23 @@ DEFAULT_THROWS_DEG: dict[str, float] = {"aileron": 25.0, "elevator": 25.0, "rudd
 give the aircraft's own throws with ``--throw-deg aileron=20`` etc.; the sidecar records them)."""
 
 
+SURFACE_COLUMNS: tuple[tuple[str, str, float], ...] = (
+    ("delta_a_cmd_rad", "aileron", 1.0),
+    ("delta_e_cmd_rad", "elevator", -1.0),
+    ("delta_r_cmd_rad", "rudder", -1.0),
+)
+"""(column, surface, sign) of each surface command: the autopilot's normalized command (-1..1)
+x sign x the surface's throw. delta_a = +cmd (a positive roll command rolls right); delta_e =
+-cmd (the autopilots' positive pitch command is nose up, the format's elevator is positive
+trailing edge down); delta_r = -cmd (their positive yaw command is nose right, the format's
+rudder is positive trailing edge left)."""
+
+
+def surface_throws(throws_deg: Mapping[str, float] | None) -> dict[str, float]:
+    """Each surface's throw, deg: :data:`DEFAULT_THROWS_DEG` with ``throws_deg`` over it."""
+    return {**DEFAULT_THROWS_DEG, **(throws_deg or {})}
+
+
 MAX_ROWS = 1_000_000
 """Most rows an import writes (5.5 hours at 50 Hz; a CSV of about 350 MB): a longer grid is
 refused with the cap named (a corrupt time stamp can ask for billions; a longer flight can be
@@ -238,6 +255,23 @@ def parameters(pairs: Iterable[tuple[Any, Any]], source: str, notes: list[str]) 
     return out
 
 
+def check_parameter_name(path: Path, name: Any, what: str) -> None:
+    """Refuse (:class:`LogImportError`, exit 2) a parameter list holding ``name`` (``what``
+    says where: ``PARAM_VALUE name``, ``PARM Name``) when it is not a parameter name: 1-16
+    printable characters without spaces (a corrupt list)."""
+    if (
+        not isinstance(name, str)
+        or not name
+        or not name.isprintable()
+        or " " in name
+        or len(name) > 16
+    ):
+        raise LogImportError(
+            f"{path}: corrupt parameter list: {what} {str(name)[:20]!r} is not a parameter "
+            "name (1-16 printable characters, no spaces)"
+        )
+
+
 def utc_start(seconds: float, source: str, notes: list[str]) -> str:
     """ISO 8601 UTC of ``seconds`` since 1970, or ``""`` with a note when it is not a number or
     outside :data:`UTC_RANGE` (a corrupt clock)."""
@@ -381,6 +415,17 @@ class Build:
     def hold(self, name: str, t_src: Any, values: Any, source: str) -> None:
         """A state column held until it changes (:meth:`Columns.hold`)."""
         self.columns.hold(name, t_src, values, source)
+
+    def throw_rad(self, surface: str) -> float:
+        """The throw of ``surface`` (aileron, elevator, rudder) at full command, rad."""
+        return math.radians(self.throws[surface])
+
+    def put_surfaces(self, t_src: Any, commands: Iterable[Any], sources: Iterable[str]) -> None:
+        """The three surface columns from the autopilot's normalized commands (aileron,
+        elevator, rudder, -1..1) at ``t_src``, with their signs and throws
+        (:data:`SURFACE_COLUMNS`); ``sources`` says where each came from."""
+        for (col, surface, sign), cmd, src in zip(SURFACE_COLUMNS, commands, sources, strict=True):
+            self.put(col, t_src, sign * np.asarray(cmd, float) * self.throw_rad(surface), src)
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ DATAFLASH_MAGIC = b"\xa3\x95"
 ULOG_DEFAULT_RATE_HZ = 50.0
 """A ULog's default row rate, Hz."""
 MAX_RATE_HZ = 1000.0
+"""The highest row rate asked for (`rate_hz`, `--rate-hz`), Hz."""
 UNFORESEEN = "a corrupt log that no check of the importer names"
 """Said by the one-line error of a failure inside an importer that no check caught (the fuzz
 tests count these: there are none on their corpus)."""

@@ -82,6 +82,7 @@ import math
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -89,22 +90,22 @@ import numpy as np
 
 from yak54sim.flight import format as fmt
 from yak54sim.flight import vehicle as veh
-from yak54sim.flight.finishing import finish, sidecar_extras
+from yak54sim.flight.finishing import finish, import_result
 from yak54sim.flight.geo import ne_from_latlon, valid_latlon
 from yak54sim.flight.imported import (
-    DEFAULT_THROWS_DEG,
     Build,
     Channel,
     Columns,
     ImportResult,
     LogImportError,
+    check_parameter_name,
     checked_origin,
-    file_sha256,
     messages_of,
     parameters,
     row_times,
     run_channels,
     set_home,
+    surface_throws,
 )
 from yak54sim.flight.segments import (
     FIXED_WING,
@@ -421,10 +422,18 @@ class _Stream:
     kind_att: str
     channels: dict[str, int] = field(default_factory=dict)
     """The user's surface -> output channel map (``--channels``)."""
+    transfers: list[tuple[float, str, Any]] | None = None
+    """The mission transfers (:func:`_mission_events`), read once for home and the mission."""
 
     def times(self, kind: str, own: bool = True) -> tuple[np.ndarray, list]:
         """(boot-clock times, messages) of ``kind`` (:func:`_times`)."""
         return _times(self.read, kind, self.clock, own)
+
+    def mission_events(self, b: Build) -> list[tuple[float, str, Any]]:
+        """The mission transfers (:func:`_mission_events`), read on first use."""
+        if self.transfers is None:
+            self.transfers = _mission_events(self, b)
+        return self.transfers
 
 
 def import_tlog(
@@ -438,7 +447,7 @@ def import_tlog(
     (see the module text). ``rate_hz`` None: one row per ATTITUDE at its own time;
     ``channels``: surface -> output channel (``--channels``), over the parameters' map."""
     path = Path(path)
-    throws = {**DEFAULT_THROWS_DEG, **(throws_deg or {})}
+    throws = surface_throws(throws_deg)
     read = _read(path)
     notes: list[str] = []
     _check_stream(read, path, allow_truncated, notes)
@@ -458,30 +467,18 @@ def import_tlog(
     if vehicle.quadplane:
         q_frame = vehicle.params.get("Q_FRAME_CLASS", 0)
         name += f" quadplane (Q_ENABLE 1, Q_FRAME_CLASS {q_frame:g})"
-    side = fmt.Sidecar(
-        origin=fmt.Origin(lat_deg=b.origin[0], lon_deg=b.origin[1], alt_msl_m=b.origin[2]),
-        source=fmt.Source(kind="mavlink-tlog", file=path.name, sha256=file_sha256(path)),
+    return import_result(
+        b,
+        frame,
+        segments,
+        kind="mavlink-tlog",
+        rows=timing,
+        start_utc=_start_utc(read, t0, b),
         firmware=firmware,
         vehicle=name,
-        time_offset_s=t0,
-        start_utc=_start_utc(read, t0, b),
-        surface_throws_deg={k: float(v) for k, v in throws.items()},
-        notes=notes,
         vehicle_type=vehicle.type_name,
         autopilot=vehicle.autopilot,
-        airframe=vehicle.airframe,  # type: ignore[arg-type]
-        rows=timing,
-        columns={k: v for k, v in b.columns.sources.items() if k != "t_s"},
-        segments=segments,
-        **sidecar_extras(b, frame),
-    )
-    return ImportResult(
-        frame=frame,
-        sidecar=side,
-        found=b.found,
-        notes=tuple(notes),
-        targets=tuple(b.targets),
-        mission_seq=b.mission_seq,
+        airframe=vehicle.airframe,
     )
 
 
@@ -570,11 +567,7 @@ def _check_parameter_list(read: _Read, path: Path) -> None:
     the same param_count."""
     by_index: dict[tuple[int, int], str] = {}
     for name, index, count in read.param_index:
-        if not name or not name.isprintable() or " " in name or len(name) > 16:
-            raise LogImportError(
-                f"{path}: corrupt parameter list: PARAM_VALUE name {name[:20]!r} is not a "
-                "parameter name (1-16 printable characters, no spaces)"
-            )
+        check_parameter_name(path, name, "PARAM_VALUE name")
         if index == UNSOLICITED_INDEX:
             continue
         if not 0 <= index < count:
@@ -851,6 +844,11 @@ def _channels_text(channels: Mapping[str, int]) -> str:
     return ",".join(f"{k}={v}" for k, v in channels.items())
 
 
+def _pwm(servo: list, ch: int) -> np.ndarray:
+    """Output ``ch``'s PWM in each SERVO_OUTPUT_RAW message (0 where it is not logged)."""
+    return np.array([float(getattr(m, f"servo{ch}_raw", 0) or 0) for m in servo])
+
+
 def _driven(servo: list, ch: int) -> bool:
     """True when output ``ch`` is in SERVO_OUTPUT_RAW and carries a PWM in some message."""
     return any(float(getattr(m, f"servo{ch}_raw", 0) or 0) > 0 for m in servo)
@@ -873,56 +871,14 @@ def _check_channels(s: _Stream, b: Build, servo: list) -> None:
 def _servo_commands(
     b: Build, params: Mapping[str, float], t: np.ndarray, servo: list, given: Mapping[str, int]
 ) -> None:
-    """ArduPilot's outputs (--channels, SERVOn_FUNCTION, before 3.8 RCMAP_*, else ArduPlane's
-    defaults) as normalized commands."""
-    ta, te, tr = (math.radians(b.throws[k]) for k in ("aileron", "elevator", "rudder"))
-    channels, how = veh.surface_channels(params, given)
-    defaults = [k for k, v in how.items() if v == "ArduPlane's default"]
-    if defaults:
-        b.notes.append(
-            "no output map in the log's parameters (SERVOn_FUNCTION, RCMAP_*) for "
-            + ", ".join(defaults)
-            + ": ArduPlane's defaults used ("
-            + ", ".join(f"{k} {veh.ARDUPLANE_DEFAULT_CHANNELS[k]}" for k in defaults)
-            + "); give the aircraft's own with --channels"
-        )
-    used = []
-    for col, surface, throw, sign in (
-        ("delta_a_cmd_rad", "aileron", ta, 1.0),
-        ("delta_e_cmd_rad", "elevator", te, -1.0),
-        ("delta_r_cmd_rad", "rudder", tr, -1.0),
-    ):
-        ch = channels.get(surface)
-        if ch is None or ch > 16 or not _driven(servo, ch):
-            function, rcmap = veh.SURFACE_FUNCTIONS[surface]
-            why = "" if ch is None else f"; output {ch} not driven"
-            b.notes.append(f"no output channel for {col} (function {function}, {rcmap}{why})")
-            continue
-        lo, trim, hi, rev = veh.ardupilot_range(params, ch)
-        pwm = np.array([float(getattr(m, f"servo{ch}_raw", 0) or 0) for m in servo])
-        cmd = veh.normalized_command(pwm, lo, trim, hi, rev)
-        b.put(
-            col,
-            t,
-            sign * cmd * throw,
-            f"SERVO_OUTPUT_RAW.servo{ch}_raw ({how[surface]}; PWM (pwm - trim)/half-range "
-            f"{lo:g}/{trim:g}/{hi:g}, sign {rev:+g}) x {'+' if sign > 0 else '-'}throw",
-        )
-        used.append(f"{col.split('_')[1]} ch{ch}")
-    ch = channels.get("throttle")
-    if ch is not None and ch <= 16 and _driven(servo, ch):
-        lo, _, hi, _ = veh.ardupilot_range(params, ch)
-        pwm = np.array([float(getattr(m, f"servo{ch}_raw", 0) or 0) for m in servo])
-        b.put(
-            "throttle_cmd",
-            t,
-            np.clip(veh.pwm_fraction(pwm, lo, hi), 0.0, 1.0),
-            f"SERVO_OUTPUT_RAW.servo{ch}_raw ({how['throttle']}; PWM, (pwm - {lo:g})/({hi:g} - "
-            f"{lo:g}))",
-        )
-        used.append(f"throttle ch{ch}")
-    if used:
-        b.found["commands"] = "SERVO_OUTPUT_RAW (" + ", ".join(used) + ")"
+    """ArduPilot's outputs in SERVO_OUTPUT_RAW as commands
+    (:func:`yak54sim.flight.vehicle.put_output_commands`)."""
+
+    def output(ch: int) -> str | None:
+        return f"SERVO_OUTPUT_RAW.servo{ch}_raw" if ch <= 16 and _driven(servo, ch) else None
+
+    pwm_of = partial(_pwm, servo)
+    veh.put_output_commands(b, params, given, t, pwm_of, output, "SERVO_OUTPUT_RAW")
 
 
 def _actuator_targets(s: _Stream, b: Build) -> bool:
@@ -931,14 +887,19 @@ def _actuator_targets(s: _Stream, b: Build) -> bool:
     act = [(r, m) for r, m in read.by_type.get("ACTUATOR_CONTROL_TARGET", []) if m.group_mlx == 0]
     if not act:
         return False
-    ta, te, tr = (math.radians(b.throws[k]) for k in ("aileron", "elevator", "rudder"))
     read.by_type["ACTUATOR_CONTROL_TARGET"] = act
     t, msgs = s.times("ACTUATOR_CONTROL_TARGET")
     ctl = np.array([list(m.controls)[:4] for m in msgs], dtype=float)
     src = "ACTUATOR_CONTROL_TARGET.controls"
-    b.put("delta_a_cmd_rad", t, ctl[:, 0] * ta, f"{src}[0] x aileron throw")
-    b.put("delta_e_cmd_rad", t, -ctl[:, 1] * te, f"-{src}[1] x elevator throw")
-    b.put("delta_r_cmd_rad", t, -ctl[:, 2] * tr, f"-{src}[2] x rudder throw")
+    b.put_surfaces(
+        t,
+        (ctl[:, 0], ctl[:, 1], ctl[:, 2]),
+        (
+            f"{src}[0] x aileron throw",
+            f"-{src}[1] x elevator throw",
+            f"-{src}[2] x rudder throw",
+        ),
+    )
     b.put("throttle_cmd", t, ctl[:, 3], f"{src}[3]")
     b.found["commands"] = "ACTUATOR_CONTROL_TARGET group 0"
     return True
@@ -1076,30 +1037,15 @@ def _vtol_state(s: _Stream, b: Build) -> None:
         b.flight = np.array([sv[i] if i >= 0 else UNKNOWN for i in j], dtype=object)
         b.found["vtol state"] = "EXTENDED_SYS_STATE.vtol_state"
     elif s.vehicle.quadplane:
-        b.flight = _quadplane_state(s, b)
+        t, servo = s.times("SERVO_OUTPUT_RAW")
+        pwm_of = partial(_pwm, servo)
+        b.flight = veh.quadplane_flight(b, s.vehicle.params, t, pwm_of, "SERVO_OUTPUT_RAW")
     else:
         b.flight = np.full(n, UNKNOWN, dtype=object)
         b.notes.append(
             "a VTOL without EXTENDED_SYS_STATE.vtol_state: how it flies is unknown (its "
             "airborne segments are 'unknown')"
         )
-
-
-def _quadplane_state(s: _Stream, b: Build) -> np.ndarray:
-    """An ArduPilot quadplane's flight state per row (:func:`yak54sim.flight.vehicle.
-    quadplane_state`) from its Q modes and the lift motors in SERVO_OUTPUT_RAW."""
-    t, servo = s.times("SERVO_OUTPUT_RAW")
-
-    def pwm_of(ch: int) -> np.ndarray:
-        return np.array([float(getattr(m, f"servo{ch}_raw", 0) or 0) for m in servo])
-
-    assert b.modes is not None
-    state, found = veh.quadplane_state(
-        s.vehicle.params, b.modes, b.rows_t, t, pwm_of, "SERVO_OUTPUT_RAW", b.notes
-    )
-    if found:
-        b.found["vtol state"] = found
-    return state
 
 
 def _home(s: _Stream, b: Build) -> None:
@@ -1113,7 +1059,7 @@ def _home(s: _Stream, b: Build) -> None:
         lat, lon, alt = m.latitude * 1e-7, m.longitude * 1e-7, m.altitude * 1e-3
         set_home(b, lat, lon, alt, "HOME_POSITION (its last message)")
         return
-    items = _mission_events(s, b, quiet=True)
+    items = s.mission_events(b)
     home_item = next((v for _, k, v in items if k == "item" and v.seq == 0), None)
     if home_item is not None and s.vehicle.family == "ardupilot" and home_item.lat_deg:
         h = home_item
@@ -1137,7 +1083,7 @@ def _home(s: _Stream, b: Build) -> None:
     )
 
 
-def _mission_events(s: _Stream, b: Build, quiet: bool = False) -> list[tuple[float, str, Any]]:
+def _mission_events(s: _Stream, b: Build) -> list[tuple[float, str, Any]]:
     """MISSION_COUNT and MISSION_ITEM(_INT) of the mission (mission_type 0) as (t_s, kind,
     value) in log order; a corrupt item raises :class:`~yak54sim.flight.mission.MissionError`."""
     from yak54sim.flight.mission import item
@@ -1182,7 +1128,7 @@ def _mission(s: _Stream, b: Build) -> None:
     (MISSION_CURRENT.seq) and which upload was current."""
     from yak54sim.flight import mission as ms
 
-    got = ms.from_transfers(b.path, _mission_events(s, b), "MISSION_ITEM(_INT)")
+    got = ms.from_transfers(b.path, s.mission_events(b), "MISSION_ITEM(_INT)")
     b.notes.extend(got.notes)
     b.mission = got.mission
     t_rel = b.rows_t - float(b.rows_t[0])

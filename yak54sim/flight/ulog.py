@@ -53,20 +53,20 @@ import numpy as np
 from yak54sim.flight import format as fmt
 from yak54sim.flight import vehicle as veh
 from yak54sim.flight.attitude import euler_from_quaternion
-from yak54sim.flight.finishing import finish, sidecar_extras
+from yak54sim.flight.finishing import finish, import_result
 from yak54sim.flight.geo import ne_from_latlon, valid_latlon
 from yak54sim.flight.imported import (
-    DEFAULT_THROWS_DEG,
     Build,
     Channel,
     Columns,
     ImportResult,
     LogImportError,
     checked_origin,
-    file_sha256,
+    parameters,
     row_times,
     run_channels,
     set_home,
+    surface_throws,
 )
 from yak54sim.flight.resample import latest
 from yak54sim.flight.segments import (
@@ -171,7 +171,7 @@ def import_ulog(
     ``msg_info_dict``) instead of reading ``path``: the tests feed version variants that way.
     """
     path = Path(path)
-    throws = {**DEFAULT_THROWS_DEG, **(throws_deg or {})}
+    throws = surface_throws(throws_deg)
     if ulog is None:
         ulog, read_notes = _read(path)
         try:
@@ -198,37 +198,22 @@ def _imported(
     grid, timing = row_times(
         path, _t(att[1]), rate_hz, "vehicle_attitude.timestamp (us since boot)"
     )
-    params = {
-        str(k): float(v)
-        for k, v in topics.params.items()
-        if isinstance(v, int | float | np.number) and math.isfinite(float(v))
-    }
+    params = parameters(topics.params.items(), "the ULog's parameters", notes)
     b = Build(path, Columns(grid, float(grid[0])), throws, notes=notes, params=params)
     run_channels(CHANNELS, topics, b)
     frame, segments = finish(b, "vehicle_status.nav_state in MISSION, LOITER, RTL,")
-    side = fmt.Sidecar(
-        origin=fmt.Origin(lat_deg=b.origin[0], lon_deg=b.origin[1], alt_msl_m=b.origin[2]),
-        source=fmt.Source(
-            kind="px4-ulog",
-            file=path.name,
-            sha256=file_sha256(path) if path.is_file() else "",
-        ),
+    return import_result(
+        b,
+        frame,
+        segments,
+        kind="px4-ulog",
+        rows=timing,
+        start_utc=_start_utc(topics, b),
         firmware=_firmware(ulog),
         vehicle=_vehicle_name(mav),
-        time_offset_s=float(grid[0]),
-        start_utc=_start_utc(topics, b),
-        surface_throws_deg={k: float(v) for k, v in throws.items()},
-        notes=notes,
         vehicle_type=type_name,
         autopilot="MAV_AUTOPILOT_PX4",
-        airframe=airframe,  # type: ignore[arg-type]
-        rows=timing,
-        columns={k: v for k, v in b.columns.sources.items() if k != "t_s"},
-        segments=segments,
-        **sidecar_extras(b, frame),
-    )
-    return ImportResult(
-        frame=frame, sidecar=side, found=b.found, notes=tuple(notes), mission_seq=b.mission_seq
+        airframe=airframe,
     )
 
 
@@ -367,7 +352,6 @@ def _gps(topics: _Topics, b: Build) -> None:
 
 def _commands(topics: _Topics, b: Build) -> None:
     """Surface commands (normalized -> rad) by PX4 version; see the module text for signs."""
-    ta, te, tr = (math.radians(b.throws[k]) for k in ("aileron", "elevator", "rudder"))
     controls = tuple(f"control[{i}]" for i in range(1, 4))
     torque = ("xyz[1]", "xyz[2]")
     if (ac := topics.first("actuator_controls_0", field="control[0]", needs=controls)) is not None:
@@ -397,9 +381,11 @@ def _commands(topics: _Topics, b: Build) -> None:
             "no surface commands (actuator_controls_0, vehicle_torque_setpoint, actuator_servos)"
         )
         return
-    b.put("delta_a_cmd_rad", t, roll * ta, f"{src[0]} x aileron throw")
-    b.put("delta_e_cmd_rad", t, -pitch * te, f"-{src[1]} x elevator throw")
-    b.put("delta_r_cmd_rad", t, -yaw * tr, f"-{src[2]} x rudder throw")
+    b.put_surfaces(
+        t,
+        (roll, pitch, yaw),
+        (f"{src[0]} x aileron throw", f"-{src[1]} x elevator throw", f"-{src[2]} x rudder throw"),
+    )
 
 
 def _thrust(topics: _Topics, b: Build) -> None:
@@ -552,7 +538,6 @@ def _mission(topics: _Topics, b: Build) -> None:
     (navigator_mission_item, where logged: a ULog does not hold the mission itself)."""
     from yak54sim.flight import mission as ms
 
-    b.mission_version = np.zeros(b.rows_t.size)
     m = topics.first("mission", field="current_seq")
     if m is not None:
         b.mission_seq = ms.current_per_row(b.rows_t, _t(m[1]), m[1]["current_seq"])

@@ -1,6 +1,8 @@
 """What a log says about its vehicle: the airframe class of a MAVLink ``MAV_TYPE``, flight-mode
-names and which modes are automatic (ArduPlane, PX4), an ArduPilot quadplane's lift motors, and
-the refusal of a vehicle the flight tools do not compare (a multicopter, a rover).
+names and which modes are automatic (ArduPlane, PX4), ArduPilot's output channels and their PWM
+as surface commands (:func:`put_output_commands`, for the tlog and DataFlash importers alike),
+an ArduPilot quadplane's lift motors, and the refusal of a vehicle the flight tools do not
+compare (a multicopter, a rover).
 
 Names come from pymavlink: ``MAV_TYPE``/``MAV_AUTOPILOT`` from its dialect's enums, ArduPilot
 mode numbers from ``mavutil.mode_mapping_bynumber`` (by vehicle type), a HEARTBEAT's mode from
@@ -10,13 +12,13 @@ mode numbers from ``mavutil.mode_mapping_bynumber`` (by vehicle type), a HEARTBE
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from yak54sim.flight.imported import LogImportError
+from yak54sim.flight.imported import SURFACE_COLUMNS, Build, LogImportError
 
 FIXED_WING_TYPES = frozenset({1})
 """MAV_TYPE_FIXED_WING."""
@@ -324,3 +326,83 @@ def vehicle_name(family: str, airframe: str, firmware: str = "") -> str:
     if family == "px4":
         return "PX4"
     return ""
+
+
+def put_output_commands(
+    b: Build,
+    params: Mapping[str, float],
+    given: Mapping[str, int],
+    t: np.ndarray,
+    pwm_of: Callable[[int], np.ndarray],
+    output: Callable[[int], str | None],
+    message: str,
+) -> None:
+    """ArduPilot's output PWM (SERVO_OUTPUT_RAW, RCOU) as commands. Each surface's channel is
+    ``given`` (``--channels``), else the parameters' (SERVOn_FUNCTION, before 3.8 RCMAP_*), else
+    ArduPlane's default, with a note (:func:`surface_channels`); its PWM is normalized with the
+    channel's MIN/TRIM/MAX/REV to -1..1 and put with the surface's sign and throw
+    (:data:`~yak54sim.flight.imported.SURFACE_COLUMNS`), the throttle's as its fraction of the
+    range.
+    ``pwm_of(ch)``: output ``ch``'s PWM at ``t``; ``output(ch)``: the field that holds it
+    (``SERVO_OUTPUT_RAW.servo3_raw``), None when the log does not drive it (a note says so);
+    ``message`` names the message in ``found``."""
+    channels, how = surface_channels(params, given)
+    defaults = [k for k, v in how.items() if v == "ArduPlane's default"]
+    if defaults:
+        b.notes.append(
+            "no output map in the log's parameters (SERVOn_FUNCTION, RCMAP_*) for "
+            + ", ".join(defaults)
+            + ": ArduPlane's defaults used ("
+            + ", ".join(f"{k} {ARDUPLANE_DEFAULT_CHANNELS[k]}" for k in defaults)
+            + "); give the aircraft's own with --channels"
+        )
+    used = []
+    for col, surface, sign in SURFACE_COLUMNS:
+        ch = channels.get(surface)
+        field_ = None if ch is None else output(ch)
+        if field_ is None:
+            function, rcmap = SURFACE_FUNCTIONS[surface]
+            why = "" if ch is None else f"; output {ch} not driven"
+            b.notes.append(f"no output channel for {col} (function {function}, {rcmap}{why})")
+            continue
+        lo, trim, hi, rev = ardupilot_range(params, ch)
+        cmd = normalized_command(pwm_of(ch), lo, trim, hi, rev)
+        b.put(
+            col,
+            t,
+            sign * cmd * b.throw_rad(surface),
+            f"{field_} ({how[surface]}; PWM (pwm - trim)/half-range {lo:g}/{trim:g}/{hi:g}, "
+            f"sign {rev:+g}) x {'+' if sign > 0 else '-'}throw",
+        )
+        used.append(f"{col.split('_')[1]} ch{ch}")
+    ch = channels.get("throttle")
+    field_ = None if ch is None else output(ch)
+    if field_ is not None:
+        assert ch is not None
+        lo, _, hi, _ = ardupilot_range(params, ch)
+        b.put(
+            "throttle_cmd",
+            t,
+            np.clip(pwm_fraction(pwm_of(ch), lo, hi), 0.0, 1.0),
+            f"{field_} ({how['throttle']}; PWM, (pwm - {lo:g})/({hi:g} - {lo:g}))",
+        )
+        used.append(f"throttle ch{ch}")
+    if used:
+        b.found["commands"] = f"{message} (" + ", ".join(used) + ")"
+
+
+def quadplane_flight(
+    b: Build,
+    params: Mapping[str, float],
+    t_out: np.ndarray,
+    pwm_of: Callable[[int], np.ndarray],
+    source: str,
+) -> np.ndarray:
+    """An ArduPilot quadplane's flight state per row from its modes (``b.modes``) and the
+    lift motors' PWM (``pwm_of(ch)`` at ``t_out``, in ``source``: SERVO_OUTPUT_RAW, RCOU) by
+    :func:`quadplane_state`; what showed it goes in ``found``."""
+    assert b.modes is not None
+    state, found = quadplane_state(params, b.modes, b.rows_t, t_out, pwm_of, source, b.notes)
+    if found:
+        b.found["vtol state"] = found
+    return state

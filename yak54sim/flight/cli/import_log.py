@@ -148,10 +148,15 @@ def _options(args: argparse.Namespace, prog: str) -> tuple[Path, dict[str, float
     args.channel_map = parse_channels(args.channels, prog)
     if args.channel_map is None:
         return None
+    from yak54sim.flight.importing import MAX_RATE_HZ
+
     if args.rate_hz is not None and not (
-        math.isfinite(args.rate_hz) and 0.0 < args.rate_hz <= 1000.0
+        math.isfinite(args.rate_hz) and 0.0 < args.rate_hz <= MAX_RATE_HZ
     ):
-        error(prog, f"--rate-hz {args.rate_hz}: allowed a finite rate, 0 < rate <= 1000 Hz")
+        error(
+            prog,
+            f"--rate-hz {args.rate_hz}: allowed a finite rate, 0 < rate <= {MAX_RATE_HZ:g} Hz",
+        )
         return None
     out = args.out or Path(args.file.name).with_suffix(".csv")
     if out.is_symlink():  # followed, as a linked folder is: the pair goes where the link points
