@@ -104,28 +104,10 @@ def write(
         recs.append((T0_UNIX + t + 1e-4 * len(recs) % 1e-2, bytes(msg.pack(mav))))  # type: ignore[attr-defined]
 
     boot0 = 600.0  # the autopilot booted long before the log starts
-    count = 3
-    for k, (name, value) in enumerate(
-        (("ARSPD_USE", 1.0), ("WP_LOITER_RAD", 60.0), ("TRIM_ARSPD_CM", 2400.0))
-    ):
-        index = k + (10 if params == "bad-index" and k == 1 else 0)
-        put(0.01 * k, mav.param_value_encode(name.encode(), value, 9, count, index))
+    _parameters(put, mav, params)
     if home_message:
-        put(
-            0.05,
-            mav.home_position_encode(
-                int(HOME[0] * 1e7),
-                int(HOME[1] * 1e7),
-                int(HOME[2] * 1e3),
-                0,
-                0,
-                0,
-                [1, 0, 0, 0],
-                0,
-                0,
-                0,
-            ),
-        )  # noqa: E501
+        home = (int(HOME[0] * 1e7), int(HOME[1] * 1e7), int(HOME[2] * 1e3))
+        put(0.05, mav.home_position_encode(*home, 0, 0, 0, [1, 0, 0, 0], 0, 0, 0))
     _mission(put, mav, mission)
     # the flight
     n, e = CIRCUIT_NE_M[3][0] + 100.0, CIRCUIT_NE_M[3][1]
@@ -165,6 +147,16 @@ def write(
         )
     )
     return SimFlight(path, wn, we, circuit_end, approach)
+
+
+def _parameters(put, mav, params: str) -> None:
+    """The parameter list (``params`` ``bad-index``: the second one's index beyond the count)."""
+    count = 3
+    for k, (name, value) in enumerate(
+        (("ARSPD_USE", 1.0), ("WP_LOITER_RAD", 60.0), ("TRIM_ARSPD_CM", 2400.0))
+    ):
+        index = k + (10 if params == "bad-index" and k == 1 else 0)
+        put(0.01 * k, mav.param_value_encode(name.encode(), value, 9, count, index))
 
 
 def _target_ne(target: int) -> tuple[float, float]:

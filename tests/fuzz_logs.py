@@ -776,9 +776,133 @@ CELLS = (
 )  # fmt: skip
 
 
+def _edit_cell(rng: random.Random, lines: list[str], header: list[str]) -> str:
+    if len(lines) < 2:  # an earlier edit kept the header alone
+        return "cell (no data row left)"
+    r = rng.randrange(1, len(lines))
+    c = rng.randrange(len(header))
+    row = lines[r].rstrip("\n").split(",")
+    if c < len(row):
+        row[c] = rng.choice(CELLS)
+        lines[r] = ",".join(row) + "\n"
+    return f"{header[c]} row {r} = {row[c][:12]!r}" if c < len(row) else "cell"
+
+
+def _edit_column(rng: random.Random, lines: list[str], header: list[str]) -> str:
+    c = rng.randrange(len(header))
+    value = rng.choice(CELLS)
+    for r in range(1, len(lines)):
+        row = lines[r].rstrip("\n").split(",")
+        if c < len(row):
+            row[c] = value
+        lines[r] = ",".join(row) + "\n"
+    return f"{header[c]} all = {value[:12]!r}"
+
+
+def _edit_header(rng: random.Random, lines: list[str], header: list[str]) -> str:
+    h = list(header)
+    what = rng.choice(("drop", "duplicate", "rename", "empty"))
+    i = rng.randrange(len(h))
+    if what == "drop":
+        del h[i]
+    elif what == "duplicate":
+        h.append(h[i])
+    elif what == "rename":
+        h[i] = h[i].upper()
+    else:
+        h[i] = ""
+    lines[0] = ",".join(h) + "\n"
+    return f"header: {what} {header[i]}"
+
+
+def _edit_rows(rng: random.Random, lines: list[str]) -> tuple[list[str], str]:
+    what = rng.choice(
+        ("first rows", "repeat", "reverse", "cut line", "garbage", "bom", "crlf", "nul")
+    )
+    if what in ("repeat", "cut line", "garbage", "nul") and len(lines) < 2:
+        return lines, f"rows: {what} (no data row left)"  # an earlier edit kept the header alone
+    if what == "first rows":
+        lines = lines[: rng.choice((1, 2, 3, 10))]
+    elif what == "repeat":
+        i = rng.randrange(1, len(lines))
+        lines[i:i] = [lines[i]] * rng.choice((1, 5))
+    elif what == "reverse":
+        lines = [lines[0], *reversed(lines[1:])]
+    elif what == "cut line":
+        i = rng.randrange(1, len(lines))
+        lines = lines[:i] + [lines[i][: rng.randrange(1, len(lines[i]))]]
+    elif what == "garbage":
+        lines.insert(
+            rng.randrange(1, len(lines)),
+            "".join(chr(rng.randrange(32, 0x2FF)) for _ in range(40)) + "\n",
+        )
+    elif what == "bom":
+        lines[0] = "\ufeff" + lines[0]
+    elif what == "crlf":
+        lines = [x.replace("\n", "\r\n") for x in lines]
+    else:
+        i = rng.randrange(1, len(lines))
+        lines[i] = lines[i][:5] + "\x00" + lines[i][5:]
+    return lines, f"rows: {what}"
+
+
+SIDECAR_EDITS = (
+    "drop key",
+    "wrong type",
+    "nan",
+    "origin",
+    "nested",
+    "not json",
+    "big int",
+    "unknown key",
+    "segments",
+    "none",
+)
+
+
+def _edit_sidecar(rng: random.Random, side: dict[str, Any]) -> tuple[str | None, bool, str]:
+    """One edit of the sidecar ``side`` (in place): (the sidecar's text instead of ``side``,
+    or None; no sidecar at all; what was done)."""
+    what = rng.choice(SIDECAR_EDITS)
+    key = rng.choice(sorted(side))
+    text, none = None, False
+    if what == "drop key":
+        side.pop(key, None)
+    elif what == "wrong type":
+        side[key] = rng.choice(([1, 2], "text", 7, None, {"a": 1}))
+    elif what == "nan":
+        text = json.dumps(side).replace('"time_offset_s": 0.0', '"time_offset_s": NaN')
+    elif what == "origin":
+        side["origin"] = {
+            **side["origin"],
+            rng.choice(("lat_deg", "lon_deg", "alt_msl_m")): rng.choice(
+                (91.0, -181.0, 1e308, 20000.0)
+            ),
+        }
+    elif what == "nested":
+        text = "[" * rng.choice((10, 100_000))
+    elif what == "not json":
+        text = rng.choice(("", "{", "\xff\xfe", "null"))
+    elif what == "big int":
+        text = json.dumps({**side, "schema_version": 0}).replace(
+            '"schema_version": 0', '"schema_version": ' + "9" * rng.choice((50, 5000))
+        )
+    elif what == "unknown key":
+        side["extra"] = 1
+    elif what == "segments":
+        side["segments"] = [{"index": -1, "phase": "auto", "start_s": math.inf, "end_s": 0}]
+    else:
+        none = True
+    return (
+        text,
+        none,
+        f"sidecar: {what} {key if what in ('drop key', 'wrong type') else ''}".rstrip(),
+    )
+
+
 def csv_case(rng: random.Random, csv: str, side: dict[str, Any], folder: Path) -> str:
-    """The flight sample with CSV or sidecar edits, written as ``folder/in/flight.csv`` (and
-    ``flight.json``)."""
+    """The flight sample with one or two edits of a cell, a column, the header, the rows or
+    the sidecar, written as ``folder/flight.csv`` (and ``flight.json``)."""
     lines = csv.splitlines(keepends=True)
     header = lines[0].rstrip("\n").split(",")
     side = copy.deepcopy(side)
@@ -787,110 +911,20 @@ def csv_case(rng: random.Random, csv: str, side: dict[str, Any], folder: Path) -
     done = []
     for _ in range(rng.randint(1, 2)):
         pick = rng.random()
-        if pick < 0.35:  # a cell
-            r = rng.randrange(1, len(lines))
-            c = rng.randrange(len(header))
-            row = lines[r].rstrip("\n").split(",")
-            if c < len(row):
-                row[c] = rng.choice(CELLS)
-                lines[r] = ",".join(row) + "\n"
-            done.append(f"{header[c]} row {r} = {row[c][:12]!r}" if c < len(row) else "cell")
-        elif pick < 0.5:  # a column
-            c = rng.randrange(len(header))
-            value = rng.choice(CELLS)
-            for r in range(1, len(lines)):
-                row = lines[r].rstrip("\n").split(",")
-                if c < len(row):
-                    row[c] = value
-                lines[r] = ",".join(row) + "\n"
-            done.append(f"{header[c]} all = {value[:12]!r}")
-        elif pick < 0.6:  # the header
-            h = list(header)
-            what = rng.choice(("drop", "duplicate", "rename", "empty"))
-            i = rng.randrange(len(h))
-            if what == "drop":
-                del h[i]
-            elif what == "duplicate":
-                h.append(h[i])
-            elif what == "rename":
-                h[i] = h[i].upper()
-            else:
-                h[i] = ""
-            lines[0] = ",".join(h) + "\n"
-            done.append(f"header: {what} {header[i]}")
-        elif pick < 0.75:  # rows
-            what = rng.choice(
-                ("first rows", "repeat", "reverse", "cut line", "garbage", "bom", "crlf", "nul")
-            )
-            if what == "first rows":
-                lines = lines[: rng.choice((1, 2, 3, 10))]
-            elif what == "repeat":
-                i = rng.randrange(1, len(lines))
-                lines[i:i] = [lines[i]] * rng.choice((1, 5))
-            elif what == "reverse":
-                lines = [lines[0], *reversed(lines[1:])]
-            elif what == "cut line":
-                i = rng.randrange(1, len(lines))
-                lines = lines[:i] + [lines[i][: rng.randrange(1, len(lines[i]))]]
-            elif what == "garbage":
-                lines.insert(
-                    rng.randrange(1, len(lines)),
-                    "".join(chr(rng.randrange(32, 0x2FF)) for _ in range(40)) + "\n",
-                )
-            elif what == "bom":
-                lines[0] = "\ufeff" + lines[0]
-            elif what == "crlf":
-                lines = [x.replace("\n", "\r\n") for x in lines]
-            else:
-                i = rng.randrange(1, len(lines))
-                lines[i] = lines[i][:5] + "\x00" + lines[i][5:]
-            done.append(f"rows: {what}")
-        else:  # the sidecar
-            what = rng.choice(
-                (
-                    "drop key",
-                    "wrong type",
-                    "nan",
-                    "origin",
-                    "nested",
-                    "not json",
-                    "big int",
-                    "unknown key",
-                    "segments",
-                    "none",
-                )
-            )
-            key = rng.choice(sorted(side))
-            if what == "drop key":
-                side.pop(key, None)
-            elif what == "wrong type":
-                side[key] = rng.choice(([1, 2], "text", 7, None, {"a": 1}))
-            elif what == "nan":
-                side_text = json.dumps(side).replace('"time_offset_s": 0.0', '"time_offset_s": NaN')
-            elif what == "origin":
-                side["origin"] = {
-                    **side["origin"],
-                    rng.choice(("lat_deg", "lon_deg", "alt_msl_m")): rng.choice(
-                        (91.0, -181.0, 1e308, 20000.0)
-                    ),
-                }
-            elif what == "nested":
-                side_text = "[" * rng.choice((10, 100_000))
-            elif what == "not json":
-                side_text = rng.choice(("", "{", "\xff\xfe", "null"))
-            elif what == "big int":
-                side_text = json.dumps({**side, "schema_version": 0}).replace(
-                    '"schema_version": 0', '"schema_version": ' + "9" * rng.choice((50, 5000))
-                )
-            elif what == "unknown key":
-                side["extra"] = 1
-            elif what == "segments":
-                side["segments"] = [{"index": -1, "phase": "auto", "start_s": math.inf, "end_s": 0}]
-            else:
-                no_sidecar = True
-            done.append(
-                f"sidecar: {what} {key if what in ('drop key', 'wrong type') else ''}".rstrip()
-            )
+        if pick < 0.35:
+            done.append(_edit_cell(rng, lines, header))
+        elif pick < 0.5:
+            done.append(_edit_column(rng, lines, header))
+        elif pick < 0.6:
+            done.append(_edit_header(rng, lines, header))
+        elif pick < 0.75:
+            lines, what = _edit_rows(rng, lines)
+            done.append(what)
+        else:
+            text, none, what = _edit_sidecar(rng, side)
+            side_text = text if text is not None else side_text
+            no_sidecar = no_sidecar or none
+            done.append(what)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "flight.csv").write_text("".join(lines), encoding="utf-8", errors="surrogatepass")
     if no_sidecar:

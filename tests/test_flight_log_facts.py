@@ -134,24 +134,36 @@ def test_a_tlog_that_does_not_start_with_a_record_is_resynced(tmp_path):
 
 def test_rows_before_the_first_land_detector_sample_take_its_state():
     """No phantom one-row 'ground' segment before the first HEARTBEAT of a log that starts in
-    the air."""
-    from yak54sim.flight.finishing import backfilled_state
+    the air: the importers' finishing step gives the rows before the land detector's first
+    sample that sample's state (taken as 0, landed, they made a 'ground' segment of their
+    own)."""
+    from yak54sim.flight.finishing import backfilled_state, finish
+    from yak54sim.flight.imported import Build, Columns
     from yak54sim.flight.segments import FIXED_WING, PhaseInputs, find_segments
 
     air = backfilled_state(np.array([np.nan, 1.0, 1.0, 1.0, 0.0]))
     assert air.tolist() == [1.0, 1.0, 1.0, 1.0, 0.0]
-    n = 5
-    segs = find_segments(
+    n = 8
+    t = np.arange(n, dtype=float)
+    b = Build(Path("starts-in-the-air.tlog"), Columns(t, 0.0), {})
+    b.hold("in_air", t[1:], np.ones(n - 1), "HEARTBEAT.system_status")  # from row 1 on
+    b.modes = np.array(["AUTO"] * n, dtype=object)
+    b.automatic = np.ones(n, bool)
+    frame, segs = finish(b, "HEARTBEAT.custom_mode")
+    assert frame["in_air"].tolist() == [1.0] * n
+    assert [s.phase for s in segs] == ["auto"]
+    # what the first row alone, taken as landed, gives: the phantom segment
+    phantom = find_segments(
         PhaseInputs(
-            t_s=np.arange(n, dtype=float),
-            in_air=np.array([1, 1, 1, 1, 1], bool),
+            t_s=t,
+            in_air=np.arange(n) > 0,
             flight=np.full(n, FIXED_WING, dtype=object),
-            mode=np.array(["AUTO"] * n, dtype=object),
-            automatic=np.ones(n, bool),
+            mode=b.modes,
+            automatic=b.automatic,
             climb_mps=np.zeros(n),
         )
     )
-    assert [s.phase for s in segs] == ["auto"]
+    assert [s.phase for s in phantom] == ["ground", "auto"]
 
 
 def test_q_tailsit_enable_above_zero_is_a_tailsitter_in_both_importers():
