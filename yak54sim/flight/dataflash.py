@@ -54,6 +54,7 @@ from yak54sim.flight.imported import (
     checked_origin,
     messages_of,
     parameters,
+    refusal_says,
     row_times,
     run_channels,
     set_home,
@@ -160,17 +161,13 @@ def import_dataflash(
     throws = surface_throws(throws_deg)
     msgs, printed, counts = _collect(path, messages_of(CHANNELS, "MSG", "PARM"))
     notes = [f"{printed} (records it could not read are left out)"] if printed else []
-    said = f"; {printed}" if printed else ""
-    try:
-        return _imported(path, msgs, notes, rate_hz, throws, dict(channels or {}), counts)
-    except _NotANumber as exc:
-        raise LogImportError(
-            f"{path}: {exc} (the log's FMT record for it is corrupt){said}"
-        ) from None
-    except LogImportError as exc:
-        if not said:
-            raise
-        raise LogImportError(f"{exc}{said}") from None
+    with refusal_says(printed):
+        try:
+            return _imported(path, msgs, notes, rate_hz, throws, dict(channels or {}), counts)
+        except _NotANumber as exc:
+            raise LogImportError(
+                f"{path}: {exc} (the log's FMT record for it is corrupt)"
+            ) from None
 
 
 def _imported(

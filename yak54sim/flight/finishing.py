@@ -29,19 +29,19 @@ def backfilled_state(values: np.ndarray | None) -> np.ndarray | None:
     return np.nan_to_num(v, nan=0.0)
 
 
-def _climb_mps(frame: pd.DataFrame) -> tuple[np.ndarray, str]:
+def _climb_mps(frame: pd.DataFrame) -> np.ndarray:
     """Climb rate per row (up positive), m/s: the estimator's -vd, else the GPS altitude's
-    slope (a log without the estimator's velocity)."""
+    slope (a log without the estimator's velocity); NaN without either."""
     if "ahrs_vd_mps" in frame:
         climb = -frame["ahrs_vd_mps"].to_numpy(float)
         if np.isfinite(climb).any():
-            return climb, "ahrs_vd_mps"
+            return climb
     t = frame["t_s"].to_numpy(float)
     alt = frame["gps_alt_m"].to_numpy(float) if "gps_alt_m" in frame else np.full(t.size, np.nan)
     ok = np.isfinite(alt)
     if ok.sum() < 2:
-        return np.full(t.size, np.nan), "none"
-    return np.interp(t, t[ok], np.gradient(alt[ok], t[ok])), "the GPS altitude's slope"
+        return np.full(t.size, np.nan)
+    return np.interp(t, t[ok], np.gradient(alt[ok], t[ok]))
 
 
 def approach_rows(b: Build) -> np.ndarray:
@@ -85,7 +85,6 @@ def finish(b: Build, automatic_source: str) -> tuple[pd.DataFrame, list[fmt.Flig
         cols["in_air"] = air
         b.in_air = air > 0.5
     frame = b.columns.frame()
-    climb, _ = _climb_mps(frame)
     segments = find_segments(
         PhaseInputs(
             t_s=frame["t_s"].to_numpy(float),
@@ -93,7 +92,7 @@ def finish(b: Build, automatic_source: str) -> tuple[pd.DataFrame, list[fmt.Flig
             flight=b.flight,
             mode=b.modes,
             automatic=b.automatic,
-            climb_mps=climb,
+            climb_mps=_climb_mps(frame),
             approach=approach_rows(b),
             mission_version=b.mission_version,
         )

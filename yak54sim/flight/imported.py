@@ -21,7 +21,8 @@ from __future__ import annotations
 import datetime as _dt
 import hashlib
 import math
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Generic, TypeVar
@@ -108,6 +109,18 @@ class ImportResult:
             for n in fmt.REQUIRED
             if n not in self.frame or not np.isfinite(self.frame[n].to_numpy(float)).any()
         ]
+
+
+@contextmanager
+def refusal_says(said: str) -> Iterator[None]:
+    """A :class:`LogImportError` raised inside ends with ``"; " + said`` (what the reader
+    printed or found corrupt while it read, which may be why); nothing is added without it."""
+    try:
+        yield
+    except LogImportError as exc:
+        if not said:
+            raise
+        raise LogImportError(f"{exc}; {said}") from None
 
 
 def file_sha256(path: Path) -> str:

@@ -63,6 +63,7 @@ from yak54sim.flight.imported import (
     LogImportError,
     checked_origin,
     parameters,
+    refusal_says,
     row_times,
     run_channels,
     set_home,
@@ -174,12 +175,8 @@ def import_ulog(
     throws = surface_throws(throws_deg)
     if ulog is None:
         ulog, read_notes = _read(path)
-        try:
+        with refusal_says("; ".join(read_notes)):  # what pyulog found and printed belongs to it
             return _imported(path, ulog, list(read_notes), rate_hz, throws)
-        except LogImportError as exc:  # what pyulog found and printed belongs to the refusal
-            if not read_notes:
-                raise
-            raise LogImportError(f"{exc}; {'; '.join(read_notes)}") from None
     return _imported(path, ulog, [], rate_hz, throws)
 
 
