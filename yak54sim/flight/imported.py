@@ -21,7 +21,8 @@ from __future__ import annotations
 import datetime as _dt
 import hashlib
 import math
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Generic, TypeVar
@@ -41,6 +42,23 @@ from yak54sim.flight.resample import (
 DEFAULT_THROWS_DEG: dict[str, float] = {"aileron": 25.0, "elevator": 25.0, "rudder": 30.0}
 """Surface deflection at full normalized command, deg (the autopilots log normalized commands;
 give the aircraft's own throws with ``--throw-deg aileron=20`` etc.; the sidecar records them)."""
+
+
+SURFACE_COLUMNS: tuple[tuple[str, str, float], ...] = (
+    ("delta_a_cmd_rad", "aileron", 1.0),
+    ("delta_e_cmd_rad", "elevator", -1.0),
+    ("delta_r_cmd_rad", "rudder", -1.0),
+)
+"""(column, surface, sign) of each surface command: the autopilot's normalized command (-1..1)
+x sign x the surface's throw. delta_a = +cmd (a positive roll command rolls right); delta_e =
+-cmd (the autopilots' positive pitch command is nose up, the format's elevator is positive
+trailing edge down); delta_r = -cmd (their positive yaw command is nose right, the format's
+rudder is positive trailing edge left)."""
+
+
+def surface_throws(throws_deg: Mapping[str, float] | None) -> dict[str, float]:
+    """Each surface's throw, deg: :data:`DEFAULT_THROWS_DEG` with ``throws_deg`` over it."""
+    return {**DEFAULT_THROWS_DEG, **(throws_deg or {})}
 
 
 MAX_ROWS = 1_000_000
@@ -91,6 +109,18 @@ class ImportResult:
             for n in fmt.REQUIRED
             if n not in self.frame or not np.isfinite(self.frame[n].to_numpy(float)).any()
         ]
+
+
+@contextmanager
+def refusal_says(said: str) -> Iterator[None]:
+    """A :class:`LogImportError` raised inside ends with ``"; " + said`` (what the reader
+    printed or found corrupt while it read, which may be why); nothing is added without it."""
+    try:
+        yield
+    except LogImportError as exc:
+        if not said:
+            raise
+        raise LogImportError(f"{exc}; {said}") from None
 
 
 def file_sha256(path: Path) -> str:
@@ -238,6 +268,23 @@ def parameters(pairs: Iterable[tuple[Any, Any]], source: str, notes: list[str]) 
     return out
 
 
+def check_parameter_name(path: Path, name: Any, what: str) -> None:
+    """Refuse (:class:`LogImportError`, exit 2) a parameter list holding ``name`` (``what``
+    says where: ``PARAM_VALUE name``, ``PARM Name``) when it is not a parameter name: 1-16
+    printable characters without spaces (a corrupt list)."""
+    if (
+        not isinstance(name, str)
+        or not name
+        or not name.isprintable()
+        or " " in name
+        or len(name) > 16
+    ):
+        raise LogImportError(
+            f"{path}: corrupt parameter list: {what} {str(name)[:20]!r} is not a parameter "
+            "name (1-16 printable characters, no spaces)"
+        )
+
+
 def utc_start(seconds: float, source: str, notes: list[str]) -> str:
     """ISO 8601 UTC of ``seconds`` since 1970, or ``""`` with a note when it is not a number or
     outside :data:`UTC_RANGE` (a corrupt clock)."""
@@ -381,6 +428,17 @@ class Build:
     def hold(self, name: str, t_src: Any, values: Any, source: str) -> None:
         """A state column held until it changes (:meth:`Columns.hold`)."""
         self.columns.hold(name, t_src, values, source)
+
+    def throw_rad(self, surface: str) -> float:
+        """The throw of ``surface`` (aileron, elevator, rudder) at full command, rad."""
+        return math.radians(self.throws[surface])
+
+    def put_surfaces(self, t_src: Any, commands: Iterable[Any], sources: Iterable[str]) -> None:
+        """The three surface columns from the autopilot's normalized commands (aileron,
+        elevator, rudder, -1..1) at ``t_src``, with their signs and throws
+        (:data:`SURFACE_COLUMNS`); ``sources`` says where each came from."""
+        for (col, surface, sign), cmd, src in zip(SURFACE_COLUMNS, commands, sources, strict=True):
+            self.put(col, t_src, sign * np.asarray(cmd, float) * self.throw_rad(surface), src)
 
 
 @dataclass(frozen=True)
