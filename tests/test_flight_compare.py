@@ -435,3 +435,15 @@ def test_compare_flight_warns_when_the_flight_does_not_follow_the_mission(tmp_pa
         1,
         4,
     )
+
+
+def test_the_feasibility_message_names_the_model_flown():
+    """A turn past phi_max: the first line names the airframe flown (``plant.aircraft``), the
+    YAK-54 by default."""
+    from yak54sim.flight.feasibility import MissionFeasibility, TurnCheck
+
+    f = MissionFeasibility(24.0, 6.0, 30.0, 45.0, (TurnCheck("corner 1", 80.0, 48.9, False),))
+    assert not f.flyable
+    assert f.message().startswith("the YAK-54 model cannot fly this mission as flown: 1 of 1")
+    assert f.message("rascal").startswith("the rascal model cannot fly this mission as flown")
+    assert "corner 1: R 80 m needs 49 deg > phi_max 45 deg" in f.message("rascal")

@@ -562,6 +562,19 @@ def test_envelope_warnings_on_the_quadplane(folder):
 
     assert TRIM_RANGE_MPS == (min(TRIM_SPEEDS_MPS), max(TRIM_SPEEDS_MPS))
     assert PHI_MAX_DEG == LAW_PHI_MAX
+    # and the packaged YAK-54's sidecar gives the same warnings (compare-flight passes the
+    # scenario's airframe whatever it is); another airframe's name its own envelope
+    from yak54sim.flight.airframe_check import model_name
+    from yak54sim.sim.aircraft import cached
+
+    assert envelope_warnings(seg, cached("yak54")) == w
+    rascal = envelope_warnings(seg, cached("rascal"))
+    assert len(rascal) == 1 and "the rascal model's trim range 13-28 m/s" in rascal[0]
+    assert (model_name(), model_name(cached("yak54")), model_name(cached("rascal"))) == (
+        "YAK-54",
+        "YAK-54",
+        "rascal",
+    )
 
 
 def test_mission_file_is_the_autopilots_targets(imported):
@@ -615,6 +628,27 @@ def test_compare_flight_on_the_real_flight(folder, tmp_path, capsys):
     assert ap.speed_mps == res["autopilot_wind"]["speed_mps"]
     assert "transition (lift motors and forward thrust)" in {p.phase for p in f.segment.phases}
     assert f.airframe_warnings == tuple(res["airframe_warnings"])
+
+
+def test_the_autopilots_wind_is_not_set_beside_itself(folder, tmp_path, capsys):
+    """A 15 s window (560-575 s) is shorter than one turbulence correlation time (23.8 s at
+    82 m above home): our triangle is refused and the simulation flies in the autopilot's own
+    WIND (a stated fallback). That wind is then not compared with itself: no "ours -
+    autopilot's" line (it read "+0.00 m/s ... inside our 95 % ellipse"), and no wind
+    difference in the printed figures (comparison.json, the --json object) or the findings."""
+    out = tmp_path / "cmp"
+    argv = [str(folder / "flight.csv"), "--scenario", str(MISSION), "--segment", "560:575"]
+    assert compare_main([*argv, "--no-replay", "--out", str(out)]) == OK
+    cap = capsys.readouterr()
+    assert "our estimate was refused, so the simulation flies in the autopilot's own wind" in (
+        cap.err
+    )
+    assert "wind (the autopilot's, our fit refused, autopilot): 1.37" in cap.out
+    assert "ours - autopilot's" not in cap.out
+    assert json.loads((out / "comparison.json").read_text())["figures"]["wind_difference"] is None
+    f = read_findings(out)
+    assert f.wind.estimate.method == "autopilot" and f.autopilot_wind.wind is not None
+    assert f.autopilot_wind.agreement is None
 
 
 def test_compare_flight_refuses_other_vehicles(folder, tmp_path, capsys):

@@ -124,6 +124,12 @@ def envelope(log: FlightLog) -> Envelope | None:
     )
 
 
+def model_name(airframe: Any = None) -> str:
+    """The model's name in the comparison's words: ``YAK-54`` for the default (None, or the
+    packaged model), else the airframe's own name (``plant.aircraft``)."""
+    return "YAK-54" if airframe is None or airframe.is_default else str(airframe.name)
+
+
 def envelope_warnings(log: FlightLog, airframe: Any = None) -> list[str]:
     """What lies outside the model's envelope, and what it means for the comparison: the
     YAK-54's by default, else ``airframe``'s (a :class:`yak54sim.sim.aircraft.Airframe`: its
@@ -133,10 +139,10 @@ def envelope_warnings(log: FlightLog, airframe: Any = None) -> list[str]:
         return []
     out = []
     lo, hi = TRIM_RANGE_MPS
-    name, phi_max, max_rate = "YAK-54", PHI_MAX_DEG, MAX_TURN_RATE_DPS
+    name, phi_max, max_rate = model_name(airframe), PHI_MAX_DEG, MAX_TURN_RATE_DPS
     if airframe is not None:
         lo, hi = airframe.trim_speeds_mps
-        name, phi_max = airframe.name, math.degrees(airframe.bank_limit_rad)
+        phi_max = math.degrees(airframe.bank_limit_rad)
         max_rate = math.degrees(G_MPS2 * math.tan(airframe.bank_limit_rad) / lo)
     a, b = env.airspeed_low_mps, env.airspeed_high_mps
     if math.isfinite(a) and (a < lo or b > hi):

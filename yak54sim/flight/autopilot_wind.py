@@ -9,6 +9,10 @@ vector, and whether the autopilot's lies inside our estimate's 95 % ellipse: the
 distance of the difference with our covariance at most :data:`MAHALANOBIS_95` (the autopilot
 states no uncertainty; the spread of its values over the window is given beside, for how much
 its own estimate moved).
+
+When our estimate is refused, :func:`autopilot_fallback` makes the autopilot's wind the one the
+simulation flies in (method :data:`METHOD`, a stated fallback); it is then not set beside
+itself (:func:`comparable`).
 """
 
 from __future__ import annotations
@@ -20,11 +24,20 @@ from typing import Any
 import numpy as np
 
 from yak54sim.flight.reader import FlightLog
-from yak54sim.flight.wind import WindEstimate, direction_text, wind_from_deg
+from yak54sim.flight.wind import (
+    WindEstimate,
+    direction_text,
+    mahalanobis,
+    polar_std,
+    wind_from_deg,
+)
 
 MAHALANOBIS_95 = math.sqrt(5.991)
 """95 % point of the Mahalanobis distance for two components (chi-square, 2 dof)."""
 COLUMNS = ("est_wind_n_mps", "est_wind_e_mps")
+METHOD = "autopilot"
+"""The ``method`` of a :class:`WindEstimate` that is the autopilot's own wind
+(:func:`autopilot_fallback`), not a fit of ours."""
 
 
 @dataclass(frozen=True)
@@ -55,6 +68,11 @@ class AutopilotWind:
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
+
+    @property
+    def short_source(self) -> str:
+        """The source message's name (``WIND``, ``XKF2`` ...), '' when not known."""
+        return self.source.split(" ")[0].rstrip(":")
 
 
 @dataclass(frozen=True)
@@ -125,14 +143,16 @@ def autopilot_wind(log: FlightLog, t_start_s: float, t_end_s: float) -> Autopilo
     )
 
 
+def comparable(ours: WindEstimate | None, ap: AutopilotWind | None) -> bool:
+    """True when our estimate and the autopilot's wind can be set side by side: both there, and
+    ours not the autopilot's own (:func:`autopilot_fallback`)."""
+    return ours is not None and ap is not None and ours.method != METHOD
+
+
 def agreement(ours: WindEstimate, theirs: AutopilotWind) -> WindAgreement:
     """Ours minus the autopilot's (see the module text)."""
     d = np.array([ours.wind_n_mps - theirs.wind_n_mps, ours.wind_e_mps - theirs.wind_e_mps])
-    cov = np.array(ours.covariance_ne, dtype=float)
-    try:
-        m = math.sqrt(max(float(d @ np.linalg.solve(cov, d)), 0.0))
-    except np.linalg.LinAlgError:
-        m = math.nan
+    m = mahalanobis(d, np.array(ours.covariance_ne, dtype=float))
     dfrom = (ours.from_deg - theirs.from_deg + 180.0) % 360.0 - 180.0
     return WindAgreement(
         speed_diff_mps=ours.speed_mps - theirs.speed_mps,
@@ -145,7 +165,10 @@ def agreement(ours: WindEstimate, theirs: AutopilotWind) -> WindAgreement:
 
 def beside_text(ours: WindEstimate, log: FlightLog) -> list[str]:
     """The lines ``estimate-wind`` and the comparison report print about the autopilot's wind
-    over our estimate's window."""
+    over our estimate's window (none when ``ours`` is the autopilot's: nothing to set beside
+    it)."""
+    if ours.method == METHOD:
+        return []
     why = absent_reason(log)
     if why:
         return [f"autopilot's wind: none to compare with ({why})"]
@@ -156,7 +179,7 @@ def beside_text(ours: WindEstimate, log: FlightLog) -> list[str]:
             f"{ours.t_end_s:.1f} s"
         ]
     ag = agreement(ours, ap)
-    src = f", {ap.source.split(' ')[0].rstrip(':')}" if ap.source else ""
+    src = f", {ap.short_source}" if ap.source else ""
     verdict = (
         "inside our 95 % ellipse: the two agree within our stated uncertainty"
         if ag.within
@@ -183,10 +206,43 @@ def alone_text(log: FlightLog, t_start_s: float, t_end_s: float) -> list[str]:
         return [
             f"autopilot's wind: no airborne rows with it in t = {t_start_s:.1f}-{t_end_s:.1f} s"
         ]
-    src = f", {ap.source.split(' ')[0].rstrip(':')}" if ap.source else ""
+    src = f", {ap.short_source}" if ap.source else ""
     return [
         f"autopilot's wind over t = {ap.t_start_s:.1f}-{ap.t_end_s:.1f} s ({ap.n_rows} rows{src}): "
         f"{ap.speed_mps:.2f} m/s {direction_text(ap.speed_mps, ap.from_deg)} (spread +/- "
         f"{ap.std_n_mps:.2f} N, "
         f"{ap.std_e_mps:.2f} E m/s); no estimate of ours to set beside it"
     ]
+
+
+def autopilot_fallback(ap: AutopilotWind, refused: str) -> WindEstimate:
+    """The autopilot's own wind (its mean over the window) as the wind the simulation flies in,
+    when our fit is refused (``refused``: why): a stated fallback, method :data:`METHOD`. Its
+    spread over the window stands in for the uncertainty the autopilot does not state (as the
+    covariance, north and east)."""
+    cov = ((ap.std_n_mps**2, 0.0), (0.0, ap.std_e_mps**2))
+    sp_std, dir_std = polar_std(ap.wind_n_mps, ap.wind_e_mps, np.array(cov))
+    return WindEstimate(
+        speed_mps=ap.speed_mps,
+        from_deg=ap.from_deg,
+        speed_std_mps=sp_std,
+        from_std_deg=dir_std,
+        wind_n_mps=ap.wind_n_mps,
+        wind_e_mps=ap.wind_e_mps,
+        airspeed_mps=math.nan,
+        airspeed_std_mps=math.nan,
+        coverage_deg=math.nan,
+        method=METHOD,
+        n_samples=ap.n_rows,
+        n_effective=math.nan,
+        residual_rms_mps=math.nan,
+        covariance_ne=cov,
+        t_start_s=ap.t_start_s,
+        t_end_s=ap.t_end_s,
+        method_note=(
+            "wind: our estimate was refused, so the simulation flies in the autopilot's own wind "
+            f"(its mean over t = {ap.t_start_s:.1f}-{ap.t_end_s:.1f} s, {ap.n_rows} rows; its "
+            "spread over the window stands in for the uncertainty it does not state); refused "
+            f"because: {refused}"
+        ),
+    )

@@ -25,7 +25,6 @@ section, ``mission_match`` in the JSON) while still comparing what was asked.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
@@ -40,13 +39,16 @@ from yak54sim.flight import format as fmt
 from yak54sim.flight.airframe_check import (
     AirframeError,
     envelope_warnings,
+    model_name,
     refuse_unless_fixed_wing,
 )
-from yak54sim.flight.autopilot_wind import absent_reason, autopilot_wind
+from yak54sim.flight.autopilot_wind import METHOD as AUTOPILOT_METHOD
+from yak54sim.flight.autopilot_wind import absent_reason, autopilot_fallback, autopilot_wind
 from yak54sim.flight.differences import COLUMNS as DIFF_COLUMNS
 from yak54sim.flight.differences import QUANTITIES, Differences, compare_aligned
 from yak54sim.flight.reader import FlightLog, FlightLogError, auto_start_s, read_flight_log
 from yak54sim.flight.replay import (
+    COMMAND_COLUMNS,
     InitialState,
     ReplayError,
     fly_closed_loop,
@@ -56,7 +58,7 @@ from yak54sim.flight.replay import (
     scenario_from_flight,
 )
 from yak54sim.flight.segments import Choice, SegmentError, check_fixed_wing, choose, restrict
-from yak54sim.flight.wind import WindEstimate, WindRefused, estimate_wind
+from yak54sim.flight.wind import WindEstimate, WindRefused, estimate_wind, mahalanobis
 
 FLIGHT = "flight"
 CLOSED = "sim closed loop"
@@ -225,11 +227,15 @@ def _distinct(values: np.ndarray) -> int:
     return int(np.unique(v).size)
 
 
-def mission_match(flight: FlightLog, scenario: Any, start_s: float) -> MissionMatch | None:
+def mission_match(
+    flight: FlightLog, scenario: Any, start_s: float, pc: pd.DataFrame | None = None
+) -> MissionMatch | None:
     """The flight's GPS track from ``start_s`` (automatic flight) through ``scenario``'s path
     manager: mean and largest |y|, the legs along it, and the legs the flight logged. None when
-    the track has no usable fix."""
-    pc = path_columns(flight.frame, scenario, start_s, home_offset_m(flight, scenario)[:2])
+    the track has no usable fix. ``pc``: those path columns (:func:`replay.path_columns` of the
+    flight's frame with its home offset) when already computed."""
+    if pc is None:
+        pc = path_columns(flight.frame, scenario, start_s, home_offset_m(flight, scenario)[:2])
     auto = flight.frame["auto_engaged"].to_numpy(float) > 0.5
     y = pc["y_m"].to_numpy(float)
     use = auto & np.isfinite(y)
@@ -298,17 +304,14 @@ def wind_difference(a: WindEstimate, b: WindEstimate) -> tuple[float, float]:
     sqrt(5.99)) the two winds differ by more than their fits' uncertainty explains."""
     d = np.array([b.wind_n_mps - a.wind_n_mps, b.wind_e_mps - a.wind_e_mps])
     cov = np.array(a.covariance_ne) + np.array(b.covariance_ne)
-    try:
-        m = math.sqrt(float(d @ np.linalg.solve(cov, d)))
-    except np.linalg.LinAlgError:
-        m = math.nan
-    return float(np.hypot(*d)), m
+    return float(np.hypot(*d)), mahalanobis(d, cov)
 
 
 def _segment_and_airframe(
-    flight: FlightLog, segment: str | None
+    flight: FlightLog, segment: str | None, airframe: Any = None
 ) -> tuple[FlightLog, Choice, list[str], list[str]]:
-    """(the part of the log compared, its segment choice, notes, envelope warnings); raises
+    """(the part of the log compared, its segment choice, notes, the warnings against
+    ``airframe``'s envelope: the model flown, None for the YAK-54); raises
     :class:`CompareError` for a vehicle or segment the comparison does not take."""
     try:
         notes = refuse_unless_fixed_wing(flight)
@@ -318,7 +321,7 @@ def _segment_and_airframe(
         raise CompareError(str(exc)) from None
     notes.append(f"compared: {choice.text}")
     part = restrict(flight, choice)
-    warnings = envelope_warnings(part)
+    warnings = envelope_warnings(part, airframe)
     return part, choice, notes + warnings, warnings
 
 
@@ -422,9 +425,9 @@ def compare_flight(
     if axis not in ("time", "distance"):
         raise CompareError(f"axis {axis!r}: use time or distance")
     _check_numbers(replay_s, noise_runs, envelope_runs, workers)
-    fl = _flight_side(flight_path, segment, wind_method)
-    template = _template(scenario_path, sim_path, fl.flight, overrides)
-    fl = _airframe_envelope(fl, template)
+    whole = read_flight_log(flight_path)
+    template = _template(scenario_path, sim_path, whole, overrides)
+    fl = _flight_side(whole, segment, wind_method, template)
     fl = _flight_track(fl, flight_path, template)
     notes = fl.notes
     if sim_path is not None:
@@ -493,11 +496,12 @@ def _seed(scenario: Any, seed: int | None) -> int:
     return scenario.seed if seed is None else int(seed)
 
 
-def _flight_side(flight_path: Path, segment: str | None, wind_method: str) -> _Flight:
-    """The flight log read and checked, cut to its segment, its wind and the autopilot's."""
-    whole = read_flight_log(flight_path)
+def _flight_side(whole: FlightLog, segment: str | None, wind_method: str, template: Any) -> _Flight:
+    """The flight log checked (its envelope against the airframe of ``template``, the scenario
+    flown: ``plant.aircraft``), cut to its segment, its wind and the autopilot's."""
     notes: list[str] = [f"flight log: {w}" for w in whole.warnings]
-    flight, choice, more, airframe_warnings = _segment_and_airframe(whole, segment)
+    airframe = None if template is None else template.airframe()
+    flight, choice, more, airframe_warnings = _segment_and_airframe(whole, segment, airframe)
     notes += more
     wind, refused = None, ""
     try:
@@ -512,50 +516,6 @@ def _flight_side(flight_path: Path, segment: str | None, wind_method: str) -> _F
         notes.append(wind.method_note)
     notes.extend(_cut_text(whole, choice))
     return _Flight(whole, flight, choice, notes, airframe_warnings, wind, refused, ap_wind)
-
-
-def _airframe_envelope(fl: _Flight, template: Any) -> _Flight:
-    """The envelope warnings against the scenario's airframe (``plant.aircraft``, issue 26)
-    when it is not the YAK-54 (whose warnings :func:`_flight_side` gave)."""
-    if template is None or template.airframe().is_default:
-        return fl
-    warnings = envelope_warnings(fl.flight, template.airframe())
-    notes = [n for n in fl.notes if n not in fl.airframe_warnings] + warnings
-    return dataclasses.replace(fl, notes=notes, airframe_warnings=warnings)
-
-
-def autopilot_fallback(ap: Any, refused: str) -> WindEstimate:
-    """The autopilot's own wind (its mean over the window) as the wind the simulation flies in,
-    when our fit is refused: a stated fallback. Its spread over the window stands in for the
-    uncertainty the autopilot does not state (as the covariance, north and east)."""
-    cov = ((ap.std_n_mps**2, 0.0), (0.0, ap.std_e_mps**2))
-    from yak54sim.flight.wind import _polar_std
-
-    sp_std, dir_std = _polar_std(ap.wind_n_mps, ap.wind_e_mps, np.array(cov))
-    return WindEstimate(
-        speed_mps=ap.speed_mps,
-        from_deg=ap.from_deg,
-        speed_std_mps=sp_std,
-        from_std_deg=dir_std,
-        wind_n_mps=ap.wind_n_mps,
-        wind_e_mps=ap.wind_e_mps,
-        airspeed_mps=math.nan,
-        airspeed_std_mps=math.nan,
-        coverage_deg=math.nan,
-        method="autopilot",
-        n_samples=ap.n_rows,
-        n_effective=math.nan,
-        residual_rms_mps=math.nan,
-        covariance_ne=cov,
-        t_start_s=ap.t_start_s,
-        t_end_s=ap.t_end_s,
-        method_note=(
-            "wind: our estimate was refused, so the simulation flies in the autopilot's own wind "
-            f"(its mean over t = {ap.t_start_s:.1f}-{ap.t_end_s:.1f} s, {ap.n_rows} rows; its "
-            "spread over the window stands in for the uncertainty it does not state); refused "
-            f"because: {refused}"
-        ),
-    )
 
 
 def _cut_text(whole: FlightLog, choice: Choice) -> list[str]:
@@ -596,12 +556,14 @@ def _flight_track(fl: _Flight, flight_path: Path, template: Any) -> _Flight:
     )
     if computed:
         fl.notes.append("flight y and chi_E computed from its GPS fixes and the scenario's mission")
-    match = mission_match(flight, template, t_auto) if template is not None else None
+    match = None
+    if template is not None:  # the path columns computed above are the mission's own
+        match = mission_match(flight, template, t_auto, frame if computed else None)
     if match is not None and not match.follows:
         fl.notes.insert(0, match.message())
     feas = _feasibility(fl, template)
     if feas is not None and not feas.flyable:
-        fl.notes.insert(0, feas.message())
+        fl.notes.insert(0, feas.message(model_name(template.airframe())))
     return replace(fl, frame=frame, t_auto=t_auto, match=match, feasibility=feas)
 
 
@@ -680,8 +642,6 @@ def _flown_sims(
 
 def _has_commands(log: FlightLog, t_start_s: float) -> bool:
     """True when every command column has a sample from ``t_start_s`` on."""
-    from yak54sim.flight.replay import COMMAND_COLUMNS
-
     after = log.t_s >= t_start_s - 1e-9
     return all(
         c in log.frame and np.isfinite(log.frame[c].to_numpy(float)[after]).any()
@@ -714,7 +674,7 @@ def _sim_winds(
 ) -> dict[str, WindEstimate | str]:
     """The flight's wind fit (its method) on each simulated log, or why it refused."""
     out: dict[str, WindEstimate | str] = {}
-    method = wind.method if wind is not None and wind.method != "autopilot" else wind_method
+    method = wind.method if wind is not None and wind.method != AUTOPILOT_METHOD else wind_method
     for side in sims:
         try:
             out[side.label] = estimate_wind(

@@ -56,8 +56,9 @@ class MissionFeasibility:
         """True when every turn fits (a mission of straight legs only is flyable)."""
         return not self.failing
 
-    def message(self) -> str:
-        """One line: what the airframe cannot fly, or that every turn fits."""
+    def message(self, model: str = "YAK-54") -> str:
+        """One line: what the airframe (``model``, :func:`yak54sim.flight.airframe_check.
+        model_name`) cannot fly, or that every turn fits."""
         speed = (
             f"{self.ground_speed_mps:.1f} m/s ground speed (airspeed {self.airspeed_mps:.1f} + "
             f"wind {self.wind_mps:.1f} m/s)"
@@ -69,7 +70,7 @@ class MissionFeasibility:
             return f"every turn of the mission ({len(self.turns)}) fits the bank limit at {speed}"
         worst = self.failing
         return (
-            f"the YAK-54 model cannot fly this mission as flown: {len(worst)} of "
+            f"the {model} model cannot fly this mission as flown: {len(worst)} of "
             f"{len(self.turns)} turns need more bank than its guidance allows at {speed} ("
             + "; ".join(
                 f"{t.where}: R {t.radius_m:.0f} m needs {t.bank_deg:.0f} deg{bound}"

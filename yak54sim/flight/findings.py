@@ -19,15 +19,25 @@ from typing import Any, ClassVar
 import numpy as np
 
 from yak54sim.analysis.findings import FigureNote
-from yak54sim.flight.autopilot_wind import AutopilotWind, WindAgreement
-from yak54sim.flight.compare import Comparison, MissionMatch, wind_difference
+from yak54sim.flight.airframe_check import model_name
+from yak54sim.flight.autopilot_wind import MAHALANOBIS_95, AutopilotWind, WindAgreement
+from yak54sim.flight.autopilot_wind import METHOD as AUTOPILOT_METHOD
+from yak54sim.flight.compare import (
+    FLIGHT,
+    MISSION_MEAN_Y_M,
+    REPLAY,
+    Comparison,
+    MissionMatch,
+    wind_difference,
+)
 from yak54sim.flight.differences import QUANTITIES, CrossTrack
 from yak54sim.flight.feasibility import MissionFeasibility
 from yak54sim.flight.replay import InitialState
 from yak54sim.flight.wind import WindEstimate
 
-WIND_MAHALANOBIS_95 = math.sqrt(5.991)
-"""95 % point of the Mahalanobis distance for two components (chi-square, 2 dof)."""
+WIND_MAHALANOBIS_95 = MAHALANOBIS_95
+"""95 % point of the Mahalanobis distance for two components (chi-square, 2 dof): the one of
+:mod:`yak54sim.flight.autopilot_wind`."""
 NOISE_FACTOR = 2.0
 """A difference is "beyond the noise" when its RMS exceeds this many times the RMS difference a
 new noise seed alone gives."""
@@ -111,9 +121,9 @@ def wind_finding(est: WindEstimate | None) -> WindFinding | None:
 
 
 def autopilot_findings(ours: WindEstimate | None, ap: Any, absent: str) -> AutopilotWindFindings:
-    from yak54sim.flight.autopilot_wind import agreement
+    from yak54sim.flight.autopilot_wind import agreement, comparable
 
-    both = ours is not None and ap is not None and not absent and ours.method != "autopilot"
+    both = not absent and comparable(ours, ap)
     return AutopilotWindFindings(absent, ap, agreement(ours, ap) if both else None)
 
 
@@ -354,8 +364,6 @@ def _verdict(c: Comparison, q: str, rms: float) -> str:
 
 
 def _differences(c: Comparison, label: str) -> SimDifferences:
-    from yak54sim.flight.compare import FLIGHT
-
     d = c.differences[label]
     overall = []
     for q in QUANTITIES:
@@ -407,8 +415,6 @@ def _envelope(c: Comparison) -> EnvelopeFindings | None:
 
 def comparison_findings(c: Comparison) -> ComparisonFindings:
     """The record of the comparison ``c`` (its figures left for the report to add)."""
-    from yak54sim.flight.compare import MISSION_MEAN_Y_M
-
     side = c.flight.sidecar
     m = c.mission_match
     return ComparisonFindings(
@@ -441,23 +447,24 @@ def comparison_findings(c: Comparison) -> ComparisonFindings:
     )
 
 
-def what_it_tests(c: Any) -> tuple[str, ...]:
+def what_it_tests(c: Comparison) -> tuple[str, ...]:
     """The report's opening lines: whether the airframe can fly the mission, whether the
     flight follows it, which wind the simulation flies in, and whether the replay ran."""
     out = []
     if c.feasibility is not None:
+        model = model_name(c.scenario.airframe()) if c.scenario is not None else model_name()
         out.append(
             ("**Cannot fly it:** " if not c.feasibility.flyable else "")
-            + c.feasibility.message()
+            + c.feasibility.message(model)
             + "."
         )
     if c.mission_match is not None and not c.mission_match.follows:
         out.append(c.mission_match.message() + ".")
-    if c.wind is not None and c.wind.method == "autopilot":
+    if c.wind is not None and c.wind.method == AUTOPILOT_METHOD:
         out.append(c.wind.method_note + ".")
     elif c.wind is None:
         out.append(f"No wind estimate ({c.wind_refused}): the scenario's own wind is flown.")
-    if not any(s.label == "sim open-loop replay" for s in c.sims) and c.initial is not None:
+    if not any(s.label == REPLAY for s in c.sims) and c.initial is not None:
         out.append("No open-loop replay (no logged surface commands, or --no-replay).")
     return tuple(out)
 

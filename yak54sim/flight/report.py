@@ -44,9 +44,10 @@ from yak54sim.flight.findings import (  # noqa: E402
     SegmentFindings,
     SimDifferences,
     WindFinding,
+    autopilot_findings,
     comparison_findings,
 )
-from yak54sim.flight.wind import samples  # noqa: E402
+from yak54sim.flight.wind import direction_text, has_direction, samples  # noqa: E402
 
 COLOURS = {FLIGHT: "tab:red", CLOSED: "tab:blue", GIVEN: "tab:blue", REPLAY: "tab:green"}
 
@@ -490,7 +491,7 @@ def segment_section(
                 caption="The flight's phases as import-log found them (the sidecar's segments).",
             )
     if airframe_warnings:
-        r.paragraph("Outside the YAK-54 model's envelope:")
+        r.paragraph("Outside the envelope of the model flown (each warning names it):")
         r.bullets(list(airframe_warnings))
 
 
@@ -535,9 +536,7 @@ def wind_table(
 
 def _from(speed: float, from_deg: float, std: float | None = None) -> str:
     """The direction cell: ``30.0 ± 2.0``, or ``-`` for a calm (no direction)."""
-    from yak54sim.flight.wind import CALM_MPS
-
-    if not (speed >= CALM_MPS and math.isfinite(from_deg)):
+    if not has_direction(speed, from_deg):
         return "-"
     return f"{from_deg:.1f}" if std is None else f"{from_deg:.1f} ± {std:.1f}"
 
@@ -556,7 +555,7 @@ def autopilot_wind_section(r: Report, ap: AutopilotWindFindings, ours: WindFindi
     if ours is None or ap.agreement is None:
         r.paragraph(
             f"The autopilot's own wind estimate over t = {a.t_start_s:.1f}-{a.t_end_s:.1f} s: "
-            f"{a.speed_mps:.2f} m/s from {_from(a.speed_mps, a.from_deg)} deg (± "
+            f"{a.speed_mps:.2f} m/s {direction_text(a.speed_mps, a.from_deg)} (± "
             f"{a.std_n_mps:.2f} m/s north, "
             f"{a.std_e_mps:.2f} m/s east over the window); no estimate of ours to compare it "
             "with."
@@ -574,7 +573,7 @@ def autopilot_wind_section(r: Report, ap: AutopilotWindFindings, ours: WindFindi
                 f"{w.t_start_s:.1f}-{w.t_end_s:.1f}",
             ],
             [
-                f"autopilot's ({a.source.split(' ')[0].rstrip(':') or 'log'})",
+                f"autopilot's ({a.short_source or 'log'})",
                 f"{a.speed_mps:.2f}",
                 _from(a.speed_mps, a.from_deg),
                 a.n_rows,
@@ -821,8 +820,7 @@ def summary(c: Comparison) -> dict[str, Any]:
 
 
 def _wind_agreement(c: Comparison) -> dict[str, Any] | None:
-    from yak54sim.flight.autopilot_wind import agreement
-
-    if c.wind is None or c.autopilot_wind is None:
-        return None
-    return agreement(c.wind, c.autopilot_wind).as_dict()
+    """Ours minus the autopilot's, as the findings have it (None: nothing to set beside it, or
+    ours is the autopilot's own)."""
+    ag = autopilot_findings(c.wind, c.autopilot_wind, c.autopilot_wind_absent).agreement
+    return None if ag is None else ag.as_dict()

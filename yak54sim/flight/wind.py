@@ -227,7 +227,16 @@ def wind_from_deg(wn: float, we: float) -> float:
     return math.degrees(math.atan2(-we, -wn)) % 360.0
 
 
-def _polar_std(wn: float, we: float, cov: np.ndarray) -> tuple[float, float]:
+def mahalanobis(d: np.ndarray, cov: np.ndarray) -> float:
+    """sqrt(d^T cov^-1 d) of a wind difference ``d`` (north, east, m/s) with the 2 x 2
+    covariance ``cov`` (m^2/s^2); NaN for a singular ``cov``."""
+    try:
+        return math.sqrt(max(float(d @ np.linalg.solve(cov, d)), 0.0))
+    except np.linalg.LinAlgError:
+        return math.nan
+
+
+def polar_std(wn: float, we: float, cov: np.ndarray) -> tuple[float, float]:
     """(std of |w|, std of the direction in deg) by first-order propagation."""
     s = math.hypot(wn, we)
     if s < 1e-9:
@@ -382,7 +391,7 @@ def fit_circle(s: WindSamples) -> WindEstimate:
     except np.linalg.LinAlgError:
         raise WindRefused("the circle fit is singular (all fixes on one course?)") from None
     cov = cov3[:2, :2]
-    sp_std, dir_std = _polar_std(wn, we, cov)
+    sp_std, dir_std = polar_std(wn, we, cov)
     return WindEstimate(
         speed_mps=math.hypot(wn, we),
         from_deg=wind_from_deg(wn, we),
@@ -422,13 +431,13 @@ def wind_triangle(
     s: WindSamples,
     airspeed_scale_std: float = AIRSPEED_SCALE_STD,
     heading_offset_std_deg: float = HEADING_OFFSET_STD_DEG,
-    min_correlation_times: float = MIN_CORRELATION_TIMES,
 ) -> WindEstimate:
     """The wind triangle with the logged airspeed and heading, and the airspeed scale and the
     heading offset as unknowns with a prior (see the module text); raises :class:`WindRefused`
-    for fewer than :data:`MIN_FIXES` fixes or a window shorter than ``min_correlation_times``
-    turbulence correlation times."""
-    ok, va_h, t_corr, widen = _triangle_fixes(s, min_correlation_times)
+    for fewer than :data:`MIN_FIXES` fixes or a window shorter than
+    :data:`REFUSE_CORRELATION_TIMES` turbulence correlation times (:func:`span_rule`, which
+    also gives the widening of a short window's standard deviations)."""
+    ok, va_h, t_corr, widen = _triangle_fixes(s)
     n = int(ok.sum())
     t = s.t_s[ok]
     duration = float(t[-1] - t[0])
@@ -450,7 +459,7 @@ def wind_triangle(
     cov4 = cov4 * widen**2
     wn, we, scale, offset = (float(v) for v in theta)
     cov = cov4[:2, :2]
-    sp_std, dir_std = _polar_std(wn, we, cov)
+    sp_std, dir_std = polar_std(wn, we, cov)
     r = y - x @ theta
     resid = np.hypot(r[:n], r[n:])
     return WindEstimate(
@@ -488,9 +497,7 @@ def _height(s: WindSamples, ok: np.ndarray) -> float:
     return float(np.mean(h[np.isfinite(h)])) if np.isfinite(h).any() else math.nan
 
 
-def _triangle_fixes(
-    s: WindSamples, min_correlation_times: float
-) -> tuple[np.ndarray, np.ndarray, float, float]:
+def _triangle_fixes(s: WindSamples) -> tuple[np.ndarray, np.ndarray, float, float]:
     """(the fixes the triangle uses, their horizontal airspeed in m/s, the turbulence's
     correlation time in s, the widening factor of :func:`span_rule`); :class:`WindRefused` for
     too few fixes or too short a window."""
@@ -509,7 +516,7 @@ def _triangle_fixes(
     height = _height(s, ok)
     height = height if math.isfinite(height) else 0.0
     t_corr = turbulence_correlation_s(height, float(np.mean(va_h)))
-    widen = span_rule(duration, t_corr) if min_correlation_times > 0 else 1.0
+    widen = span_rule(duration, t_corr)
     if widen is None:
         raise WindRefused(
             f"the fixes span {duration:.1f} s (course coverage {coverage:.0f} deg): the wind "
@@ -573,9 +580,14 @@ def calibration_text(est: WindEstimate) -> str:
     )
 
 
+def has_direction(speed_mps: float, from_deg: float) -> bool:
+    """True when a wind's direction is worth stating: not a calm (below :data:`CALM_MPS`)."""
+    return math.isfinite(speed_mps) and speed_mps >= CALM_MPS and math.isfinite(from_deg)
+
+
 def direction_text(speed_mps: float, from_deg: float, std_deg: float | None = None) -> str:
     """``from 30.0 deg`` (with ``+/- std``), or ``from -`` for a calm (below :data:`CALM_MPS`)."""
-    if not (math.isfinite(speed_mps) and speed_mps >= CALM_MPS and math.isfinite(from_deg)):
+    if not has_direction(speed_mps, from_deg):
         return "from -"
     if std_deg is None:
         return f"from {from_deg:.1f} deg"

@@ -266,11 +266,11 @@ def _num(v: float) -> str:
 def _say_wind(cmp: Any) -> None:
     """Our wind estimate beside the autopilot's (or why there is none)."""
     if cmp.wind is not None:
-        from yak54sim.flight.autopilot_wind import beside_text
+        from yak54sim.flight.autopilot_wind import METHOD, beside_text
         from yak54sim.flight.wind import direction_text, height_text
 
         w = cmp.wind
-        whose = "the autopilot's, our fit refused" if w.method == "autopilot" else "ours"
+        whose = "the autopilot's, our fit refused" if w.method == METHOD else "ours"
         print(
             f"wind ({whose}, {w.method}): {w.speed_mps:.2f} +/- {w.speed_std_mps:.2f} m/s "
             f"{direction_text(w.speed_mps, w.from_deg, w.from_std_deg)}, t = "
