@@ -495,6 +495,20 @@ def test_triangle_widens_the_short_fixed_wing_segment_and_shows_the_autopilots_w
     assert ap["wind_n_mps"] == pytest.approx(np.mean(wn)) and ap["n_rows"] == win.sum()
 
 
+def test_a_refused_window_shows_the_autopilots_wind_over_that_window(folder, capsys):
+    """--start 560 --end 575 (14.3 s of fixes, below one correlation time): refused, exit 1;
+    the autopilot's wind set beside the refusal is its mean over that window (28 rows), not
+    over the whole segment (543.1-589.0 s, 88 rows, 1.70 m/s)."""
+    argv = [str(folder / "flight.csv"), "--start", "560", "--end", "575"]
+    assert estimate_main(argv) == FAILED
+    cap = capsys.readouterr()
+    assert "the fixes span 14.3 s" in cap.err
+    assert "autopilot's wind over t = 560.4-574.7 s (28 rows, WIND): 1.37 m/s" in cap.out
+    assert estimate_main([*argv, "--json"]) == FAILED
+    ap = json.loads(capsys.readouterr().out)["autopilot_wind"]
+    assert (round(ap["t_start_s"], 1), round(ap["t_end_s"], 1), ap["n_rows"]) == (560.4, 574.7, 28)
+
+
 def test_agreement_of_ours_and_the_autopilots_wind_by_hand():
     """Ours minus theirs, and the Mahalanobis distance in our covariance, on numbers worked by
     hand: ours 3 m/s TO the north (from 180 deg), theirs 2 m/s TO the east (from 270 deg),

@@ -156,11 +156,14 @@ def _estimate(args: argparse.Namespace, folder: Any, prog: str) -> int:
 
 
 def _refused(args: argparse.Namespace, whole: Any, choice: Any, exc: Exception) -> None:
-    """What the log says when our estimate is refused: the autopilot's own wind, if any."""
+    """What the log says when our estimate is refused: the autopilot's own wind over the window
+    asked (the segment, cut to --start/--end), if any."""
     from yak54sim.flight.autopilot_wind import absent_reason, alone_text, autopilot_wind
 
+    lo = choice.start_s if args.start is None else max(choice.start_s, args.start)
+    hi = choice.end_s if args.end is None else min(choice.end_s, args.end)
     if args.json:
-        alone = autopilot_wind(whole, choice.start_s, choice.end_s)
+        alone = autopilot_wind(whole, lo, hi)
         print_json(
             {
                 "refused": str(exc),
@@ -171,7 +174,7 @@ def _refused(args: argparse.Namespace, whole: Any, choice: Any, exc: Exception) 
             }
         )
     elif not args.quiet:
-        for line in alone_text(whole, choice.start_s, choice.end_s):
+        for line in alone_text(whole, lo, hi):
             print(f"  {line}")
 
 
