@@ -71,7 +71,6 @@ TIME_FLOOR_S = 1.0
 STRONG = "strong"
 WEAK = "weak"
 CANNOT_FAIL = "cannot fail"
-STRENGTHS = (STRONG, WEAK, CANNOT_FAIL)
 
 INSIDE = "inside"
 OUTSIDE = "OUTSIDE"
@@ -168,27 +167,6 @@ def strength(claim: Claim) -> str:
     if claim.quantity == "time" and low <= TIME_FLOOR_S:
         return WEAK
     return STRONG
-
-
-def strength_reason(claim: Claim) -> str:
-    """Why :func:`strength` classes the claim as it does (report text)."""
-    s = strength(claim)
-    if s == NO_BAND:
-        return "no band"
-    if claim.quantity == "chatter":
-        return "a one-sided ratio"
-    if claim.kind == "order":
-        return "an ordering of two laws"
-    low, high = edges(claim)
-    if s == CANNOT_FAIL:
-        return f"bound {high:g} deg >= phi_max {PHI_MAX_DEG:g} deg, which every law enforces"
-    if claim.kind == "below":
-        return "an upper bound"
-    if low <= 0.0:
-        return f"low edge {low:g} <= 0"
-    if s == WEAK:
-        return f"time band floor {low:g} s <= {TIME_FLOOR_S:g} s"
-    return f"two-sided, {low:g} to {high:g}"
 
 
 def band_text(claim: Claim) -> str:

@@ -23,7 +23,7 @@ The parts (docs/equations.md section 11, "The error budget", gives each source):
   (``plant.servo_backlash_deg``) has no published figure for the HS5645MG and is 0 in the
   budget (its sensitivity is shown).
 
-Computation only: :func:`budget_specs` lists the runs, :func:`budget_rows` reads the figure off
+Computation only: :func:`budget_specs` lists the runs, :func:`budget_figures` reads the figure off
 their logs.
 """
 

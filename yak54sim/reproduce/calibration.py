@@ -31,6 +31,7 @@ from typing import Any
 
 from yak54sim.reproduce import bands, budget
 from yak54sim.reproduce.plant_choice import plant_path
+from yak54sim.reproduce.seeds import SeedFigure
 
 NEVER_RESIDUAL = 1.0
 """Residual (in bands) of a figure our run never produces (a time that never settles): what a
@@ -131,6 +132,23 @@ def _figures_at(exp, roles_at: Callable[[int], dict], flown, seed_list: Sequence
     return seeds.aggregate(exp, by_seed)
 
 
+def _residual_row(experiment: str, f: SeedFigure) -> dict[str, Any]:
+    """One training figure's residual (of its median over the seeds), as calibration.json
+    holds it; ``ours`` None for a figure never produced."""
+    ours = f.median
+    if isinstance(ours, float) and not math.isfinite(ours):
+        ours = None
+    return {
+        "experiment": experiment,
+        "figure": f.what,
+        "thesis": f.claim.text,
+        "class": f.strength,
+        "ours": ours,
+        "verdict": f.verdict,
+        "residual_bands": residual(f.claim, f.median),
+    }
+
+
 def calibrate(
     training: Sequence[str],
     points: Sequence[dict[str, Any]],
@@ -160,52 +178,33 @@ def calibrate(
     fitted = [p.values for p in done]
     todo = [v for v in order if v not in fitted]
 
-    def roles(exp, values, seed):
-        more = tuple(fixed.items()) + tuple(values.items())
-        return {role: spec.with_changes(more).at_seed(seed) for role, spec in exp.runs.items()}
-
-    specs = [
-        s
-        for values in todo
-        for e in exps
-        for seed in seed_list
-        for s in roles(e, values, seed).values()
-    ]
-    flown = fly(specs, jobs, on_done, stop)
-    out = list(done)
-    for values in todo:
-        if any(
-            s.key not in flown
+    # every run to fly: per point, (experiment, seed) -> its runs by role
+    runs = [
+        {
+            (e.key, seed): {
+                role: spec.with_changes(tuple(fixed.items()) + tuple(values.items())).at_seed(seed)
+                for role, spec in e.runs.items()
+            }
             for e in exps
             for seed in seed_list
-            for s in roles(e, values, seed).values()
-        ):
+        }
+        for values in todo
+    ]
+    flown = fly([s for p in runs for r in p.values() for s in r.values()], jobs, on_done, stop)
+    out = list(done)
+    for values, at in zip(todo, runs, strict=True):
+        if any(s.key not in flown for r in at.values() for s in r.values()):
             continue  # a signal stopped its runs: flown again by --resume
-        res_rows: list[dict[str, Any]] = []
-        inside = banded = 0
-        for e in exps:
-            for f in _figures_at(e, lambda s, e=e, v=values: roles(e, v, s), flown, seed_list):
-                if not f.counted:
-                    continue
-                rr = residual(f.claim, f.median)
-                banded += 1
-                inside += f.verdict == bands.INSIDE
-                ours = f.median
-                if isinstance(ours, float) and not math.isfinite(ours):
-                    ours = None
-                res_rows.append(
-                    {
-                        "experiment": e.key,
-                        "figure": f.what,
-                        "thesis": f.claim.text,
-                        "class": f.strength,
-                        "ours": ours,
-                        "verdict": f.verdict,
-                        "residual_bands": rr,
-                    }
-                )
+        figures = [
+            (e, f)
+            for e in exps
+            for f in _figures_at(e, lambda s, e=e, at=at: at[e.key, s], flown, seed_list)
+            if f.counted
+        ]
+        res_rows = [_residual_row(e.key, f) for e, f in figures]
         cost = float(sum(x["residual_bands"] ** 2 for x in res_rows))
-        out.append(Point(dict(values), res_rows, cost, inside, banded))
+        inside = sum(f.verdict == bands.INSIDE for _, f in figures)
+        out.append(Point(dict(values), res_rows, cost, inside, len(figures)))
     out.sort(key=lambda p: order.index(p.values))
     best = choose(out) if out else None
     crashed = sorted(k for k, f in flown.items() if f.status == "crashed")

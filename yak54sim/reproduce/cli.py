@@ -1,17 +1,18 @@
 """``yak54sim reproduce [--only PATTERN] [--seeds N | --seed S] [--out DIR] [--jobs N] [--docs]
 [--quiet]``: fly the thesis's flight experiments (``scenarios/thesis/``) and write
-``report.md``, a self-contained ``report.html`` and ``results.json`` into DIR (default
-``runs/reproduce``).
+``report.md``, a self-contained ``report.html``, ``findings.json`` and ``results.json`` into
+DIR (default ``runs/reproduce``).
 
 ``--seeds N``: every experiment and its backing runs at seeds 1..N, each figure the median and
 the 5-95 % range over them (default: seed 1 alone); ``--seed S``: at seed S alone (the row of
 seed S: ``yak54sim run scenarios/thesis/X.yaml --seed S`` flies the same run).
 
 ``--only``: comma-separated fnmatch patterns on the experiment keys (``ch3_sigma_p_small``,
-``ch5_*`` ...) and the studies (``orbit_entry``, ``envelope``). ``--jobs``: worker processes of
-the project's pool (default: all cores). ``--docs``: also write ``docs/validation.md`` (the
-report without its figures) and regenerate the README's comparison table from it; only for a
-full run (not with ``--only``), at 10 seeds or more.
+``ch5_*`` ...) and the studies (``job.STUDIES``: ``orbit_entry``, ``envelope``, ``sensors``,
+``sideforce``, ``budget``). ``--jobs``: worker processes of the project's pool (default: all
+cores). ``--docs``: also write ``docs/validation.md`` (the report without its figures) and
+regenerate the README's comparison table from it; only for a full run (not with ``--only``),
+at 10 seeds or more.
 
 Exit codes: 0 the report was written (rows outside their bands are findings, not failures);
 1 a run crashed (a defect; the report says which); 2 bad input; 3 the output could not be

@@ -317,14 +317,6 @@ def order_detail(first: Callable, second: Callable, unit: str) -> Callable:
     return lambda L: f"{fmt_t(first(L))} vs {fmt_t(second(L))} {unit}"
 
 
-def chatter_tv(role: str, t_from: float) -> Callable:
-    return lambda L: mt.chattering(L[role], mt.Window(t_from)).tv_dps
-
-
-def chatter_hz(role: str, t_from: float) -> Callable:
-    return lambda L: mt.chattering(L[role], mt.Window(t_from)).dominant_hz
-
-
 def chatter_ratio_ok(noisy: str, quiet: str, t_from: float) -> Callable:
     def f(L: Logs) -> bool:
         a = mt.chattering(L[noisy], mt.Window(t_from)).tv_dps

@@ -362,7 +362,3 @@ def _mirror_rows(flown: dict[str, Flown], seed_list: Sequence[int]) -> list[stud
         (log,), (status,) = _got(flown, [spec])
         out.append(studies.mirror_figures(key, log, status))
     return out
-
-
-def selection_keys() -> Sequence[str]:
-    return [e.key for e in EXPERIMENTS] + list(STUDIES)

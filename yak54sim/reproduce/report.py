@@ -41,7 +41,7 @@ from yak54sim.reproduce.findings import (
     reproduce_findings,
 )
 from yak54sim.reproduce.findings import headline as headline_counts
-from yak54sim.reproduce.job import ExperimentResult, Results
+from yak54sim.reproduce.job import STUDIES, ExperimentResult, Results
 from yak54sim.reproduce.readme import COUNT_PREFIX, ROW_HEADER
 from yak54sim.reproduce.runner import logs_of, scenario_of
 from yak54sim.reproduce.seeds import SeedCount
@@ -904,8 +904,8 @@ def _budget(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         f"{n} seed(s), under the plant and error budget of this report: every part on, none, "
         "each part switched off with the others on, and each part alone with the others off "
         "(`yak54sim/reproduce/budget.py`; the keys that switch each one off are listed there; "
-        "docs/equations.md section 11 gives each part's source). The candidates below the line "
-        "are added to the full budget, not part of it."
+        "docs/equations.md section 11 gives each part's source). The rows marked (added) are "
+        "candidates added to the full budget, not part of it."
     )
     rows = [
         ["every part", "the full budget", cell(("all", "full budget")), "-"],
@@ -942,8 +942,8 @@ def _rerun(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> None
         [
             "`yak54sim reproduce --out runs/reproduce --jobs 2`: every experiment, the backing "
             "runs and the studies; `--only 'ch3_*,appb_*'` selects by key (fnmatch patterns, "
-            "comma-separated; the studies are `orbit_entry`, `envelope`, `sensors` and "
-            "`sideforce`).",
+            "comma-separated; the studies are "
+            f"{', '.join(f'`{k}`' for k in STUDIES[:-1])} and `{STUDIES[-1]}`).",
             "`--seeds N` flies every experiment and its backing runs at seeds 1..N (the figures "
             "are medians over them); `--seed S` flies seed S alone. `yak54sim reproduce --seeds "
             f"{seeds.DOCS_MIN_SEEDS} --docs` also writes `docs/validation.md` (this report "
