@@ -19,11 +19,10 @@ def test_run_prints_the_reproductions_figures_of_its_seed(tmp_path, capsys):
     from yak54sim.run import main
 
     exp = by_key()["ch4_rta_small"]
-    sets = [f"{k}={v}" for k, v in plant_choice.chosen_changes()]
+    assert plant_choice.chosen_changes()  # a calibration is adopted
+    # no --set: the scenario's defaults are the reproduction's plant and error budget
     argv = ["scenarios/thesis/ch4_rta_small.yaml", "--seed", "3", "--no-plots"]
     argv += ["--out", str(tmp_path / "r"), "--force"]
-    for s in sets:
-        argv += ["--set", s]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "thesis experiment ch4_rta_small (section 4.3.1.1)" in out

@@ -12,7 +12,7 @@ The parts (docs/equations.md section 11, "The error budget", gives each source):
   accuracy of "2 deg RMS", is fitted: ``sensors.ahrs.gm_attitude_std_deg``), the white noise
   (angular resolution 0.05 deg, rates 1.5 deg/s);
 * GPS, the 4 Hz solution of a u-blox-class receiver: correlated metres (first-order
-  Gauss-Markov, ``sensors.gps.drift_std_m`` fitted around the 2.0 m CEP = 1.70 m per axis of
+  Gauss-Markov, ``sensors.gps.drift_std_m`` freed around the 2.0 m CEP = 1.70 m per axis of
   the Xsens MTi-G-700's 4 Hz GPS receiver, manual MT0605P section 4.4; correlation time 60 s,
   ``sensors.gps.drift_tau_s``, the PX4 SITL GPS model's ``gps_corellation_time``), 0.5 m white
   noise, 0.1 s latency (ArduPilot SITL's SIM_GPS_LAG_MS);
@@ -107,7 +107,8 @@ SOURCES: tuple[Source, ...] = (
     ),
     Source(
         "GPS correlated error",
-        "first-order Gauss-Markov position error, 60 s (u-blox-class 4 Hz solution), fitted",
+        "first-order Gauss-Markov position error, 60 s (u-blox-class 4 Hz solution), size "
+        "freed in the calibration",
         (("sensors.gps.drift_std_m", 0.0),),
     ),
     Source(

@@ -48,8 +48,6 @@ from yak54sim.reproduce.seeds import SeedHeadline
 BEFORE_ALIASES = {"steady error, legs": "steady error"}
 """Rows renamed by issue 18 -> their name before it (the loiter's one steady error became the
 legs' and the arcs')."""
-MIRROR_WITHIN_S = 5.0
-"""Mirrored captures agree when their times differ by at most this, s."""
 
 
 # ---- the record ------------------------------------------------------------------------------
@@ -465,7 +463,7 @@ class MirrorPair:
     difference_s: float
     """abs(capture from the right - from the left), s."""
     within: bool
-    """The difference is at most :data:`MIRROR_WITHIN_S`."""
+    """The difference is at most studies.MIRROR_DIFF_S (5 s)."""
 
 
 @dataclass(frozen=True)
@@ -841,7 +839,7 @@ def _mirror(mirror: list[studies.MirrorFigures], first_seed: int) -> MirrorStudy
             if r is None or lft is None:
                 continue
             d = abs(r.capture_s - lft.capture_s)
-            ok = math.isfinite(d) and d <= MIRROR_WITHIN_S
+            ok = math.isfinite(d) and d <= studies.MIRROR_DIFF_S
             pairs.append(MirrorPair(plant, law, studies.MIRROR_LAWS[law], r, lft, d, ok))
     return MirrorStudy(
         plant_choice.chosen_text(),

@@ -110,13 +110,7 @@ def text(figs: dict[str, Any]) -> list[str]:
         f"reproduction's figures at seed {figs['seed']}:"
     ]
     for r in figs["rows"]:
-        ours = r["ours"]
-        if ours is None:
-            o = "never"
-        elif isinstance(ours, bool):
-            o = "yes" if ours else "no"
-        else:
-            o = f"{ours:.3g} {r['unit']}" if abs(ours) < 1 else f"{ours:.1f} {r['unit']}"
+        o = "never" if r["ours"] is None else verdicts.fmt(r["ours"], r["unit"])
         out.append(
             f"    {r['figure']}: {o} (thesis {r['thesis']}; {r['band']}, {r['class']}: "
             f"{r['verdict']})"

@@ -26,6 +26,7 @@ import pandas as pd
 from yak54sim.core.constants import DEG_PER_RAD, G_MPS2
 from yak54sim.reproduce import metrics as mt
 from yak54sim.reproduce.experiments import PLANT_BEFORE_CHANGES, RunSpec
+from yak54sim.reproduce.seeds import ROBUST_SHARE
 
 LAWS = ("sigma_z", "sigma_p", "sigma_c", "rta", "pigc", "manifold3d", "pd", "l1")
 AUTOPILOTS = ("lead_lag", "smc1", "sta")
@@ -465,13 +466,15 @@ def mirror_specs(seed_list: tuple[int, ...] = (1,)) -> list[tuple[MirrorKey, Run
         for v in MIRROR_SPEEDS:
             key: MirrorKey = (plant, "sigma_p", "right", v, 4.0, first)
             out.append((key, mirror_spec(plant, "sigma_p", "right", v, 4.0, first)))
+    listed = {k for k, _ in out}
     for plant, seeds_of in ((CHOSEN, seed_list), (BEFORE, (first,))):
         for law in MIRROR_LAWS:
             for side in ("right", "left"):
                 for w in MIRROR_WINDS.values():
                     for seed in seeds_of:
                         k: MirrorKey = (plant, law, side, 33.0, w, seed)
-                        if k not in dict(out):
+                        if k not in listed:
+                            listed.add(k)
                             out.append((k, mirror_spec(plant, law, side, 33.0, w, seed)))
     return out
 
@@ -574,8 +577,8 @@ class MirrorAgreement:
 
     @property
     def robust(self) -> bool:
-        """Within at >= 80 % of the seeds (the issue's criterion)."""
-        return self.within >= 0.8 * len(self.seeds)
+        """Within at >= ROBUST_SHARE (80 %) of the seeds (the issue's criterion)."""
+        return self.within >= ROBUST_SHARE * len(self.seeds)
 
 
 def mirror_agreements(figures: list[MirrorFigures]) -> list[MirrorAgreement]:
