@@ -1049,9 +1049,6 @@ def experiment_rows(res: Results) -> list[dict[str, Any]]:
     out = []
     for er in res.experiments:
         for i, r in enumerate(er.rows):
-            ours = r.ours
-            if isinstance(ours, float) and not math.isfinite(ours):
-                ours = None
             f = er.figures[i] if er.figures else None
             extra: dict[str, Any] = {}
             if f is not None:
@@ -1071,7 +1068,7 @@ def experiment_rows(res: Results) -> list[dict[str, Any]]:
                     "figures": er.exp.figures,
                     "quantity": r.row.what,
                     "thesis": r.row.claim.text,
-                    "ours": ours,
+                    "ours": _plain(r.ours),
                     "unit": r.row.unit,
                     "detail": r.detail,
                     "verdict": r.verdict,

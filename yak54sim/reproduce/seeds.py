@@ -332,7 +332,8 @@ def back_over_seeds(
     """A row's backing variants at every seed, each one's figure the median over the seeds
     (pending variants as :func:`yak54sim.reproduce.verdicts.back` marks them)."""
     row = exp.rows[row_index]
-    per_seed = [verdicts.back(exp, row, flown, seed=s) for s in seeds]
+    pending = {v: verdicts.pending_reason(exp, v) for v in verdicts.variants_for(exp)}
+    per_seed = [verdicts.back(exp, row, flown, seed=s, pending=pending) for s in seeds]
     out = []
     for k, first in enumerate(per_seed[0]):
         if first.pending is not None:

@@ -187,13 +187,15 @@ def back(
     row: Row,
     flown: Mapping[str, Flown],
     seed: int | None = None,
+    pending: Mapping[Variant, str | None] | None = None,
 ) -> list[Backing]:
     """The row re-measured on every backing variant (pending ones marked), the runs at
-    ``seed`` (None: the scenario's own)."""
+    ``seed`` (None: the scenario's own). ``pending``: :func:`pending_reason` of each variant, when
+    the caller has it (it depends on neither the row nor the seed)."""
     out = []
     base = {role: spec.at_seed(seed) for role, spec in exp.runs.items()}
     for v in variants_for(exp):
-        pend = pending_reason(exp, v)
+        pend = pending[v] if pending is not None else pending_reason(exp, v)
         if pend is not None:
             out.append(Backing(v, None, bands.NOT_RUN, pending=pend))
             continue
