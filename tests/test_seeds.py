@@ -207,3 +207,14 @@ def test_mirror_and_budget_sections_from_their_records(tmp_path):
     full.write(tmp_path)
     back = read_findings(tmp_path)
     assert dumps(back) == dumps(f) and report.document(back, {}).markdown() == md
+
+
+def test_the_provenance_line_names_the_seeds_option_that_flew_them():
+    """The report's Generated line gives the command that reproduces it: docs/validation.md of
+    3c4743b was rendered by 49280bc, whose line had no seeds option, and said `yak54sim
+    reproduce --jobs 2` for a 10-seed run."""
+    from yak54sim.reproduce import report
+
+    assert report._seeds_option((1,)) == ""  # the default
+    assert report._seeds_option(tuple(range(1, 11))) == " --seeds 10"
+    assert report._seeds_option((7,)) == " --seed 7"
