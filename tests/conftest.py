@@ -20,7 +20,9 @@
 from __future__ import annotations
 
 import fcntl
-from collections.abc import Iterator
+import os
+import subprocess
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -33,6 +35,32 @@ HANG_GUARD_S = 60.0
 """A wall-clock limit of a test at or above this is a hang guard, not a bound (it is set far
 above what the step it waits for takes, to fail a test that would otherwise wait forever); a
 limit below it is a bound and the test is marked ``serial``."""
+
+
+root_only = pytest.mark.skipif(
+    os.geteuid() != 0, reason="mounting a tmpfs needs root (CI runs as root)"
+)
+"""The mark of a test that mounts a real file system (:func:`tmpfs`): ``from conftest import
+root_only``."""
+
+
+@pytest.fixture
+def tmpfs(tmp_path: Path) -> Iterator[Callable[[str], Path]]:
+    """``tmpfs(options)`` mounts a tmpfs (``mount -o options``: ``size=16m``, ``ro,size=64k``)
+    on a new folder of ``tmp_path`` and returns it; every mount is lazily unmounted after the
+    test (a real full or read-only file system; root only: :data:`root_only`)."""
+    mounts: list[Path] = []
+
+    def mount(options: str) -> Path:
+        where = tmp_path / f"fs{len(mounts)}"
+        where.mkdir()
+        subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)], check=True)
+        mounts.append(where)
+        return where
+
+    yield mount
+    for where in mounts:
+        subprocess.run(["umount", "-l", str(where)], check=False)
 
 
 @pytest.fixture

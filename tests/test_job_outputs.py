@@ -17,7 +17,6 @@ beside the output; a symlinked output followed, the link kept; SIGINT keeping wh
 from __future__ import annotations
 
 import hashlib
-import os
 import shutil
 import signal
 import subprocess
@@ -28,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from conftest import root_only
 from terminal import OnATerminal
 
 from yak54sim import exit_codes
@@ -421,26 +421,6 @@ def test_a_symlinked_output_is_followed_and_the_link_kept(job, ctx, tmp_path):
 
 
 # ---- full and read-only file systems (a real tmpfs: root only) ---------------------------------
-
-root_only = pytest.mark.skipif(
-    os.geteuid() != 0, reason="mounting a tmpfs needs root (CI runs as root)"
-)
-
-
-@pytest.fixture
-def tmpfs(tmp_path):
-    mounts: list[Path] = []
-
-    def mount(options: str) -> Path:
-        where = tmp_path / f"fs{len(mounts)}"
-        where.mkdir()
-        subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)], check=True)
-        mounts.append(where)
-        return where
-
-    yield mount
-    for where in mounts:
-        subprocess.run(["umount", "-l", str(where)], check=False)
 
 
 @root_only

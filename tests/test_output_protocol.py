@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import root_only
 
 import yak54sim.sim.log
 from yak54sim import exit_codes
@@ -153,27 +154,6 @@ def test_calibrate_resume_refuses_another_grid(tmp_path, capsys):
     _one_line(err)
     assert "another training set or grid" in err
     assert (out / "calibration.json").read_bytes() == before
-
-
-root_only = pytest.mark.skipif(
-    os.geteuid() != 0, reason="mounting a tmpfs needs root (CI runs as root)"
-)
-
-
-@pytest.fixture
-def tmpfs(tmp_path):
-    mounts: list[Path] = []
-
-    def mount(options: str) -> Path:
-        where = tmp_path / f"fs{len(mounts)}"
-        where.mkdir()
-        subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)], check=True)
-        mounts.append(where)
-        return where
-
-    yield mount
-    for where in mounts:
-        subprocess.run(["umount", "-l", str(where)], check=False)
 
 
 def _fill(fs: Path) -> None:
@@ -474,7 +454,8 @@ def test_one_sigint_to_a_job_without_a_handler_says_interrupted(tmp_path, monkey
     monkeypatch.setattr(importing, "import_log", import_log)
     out = tmp_path / "flight.csv"
     # Python's own handler, as a job started from a terminal has it: a test process started in
-    # the background (bash's `&`, nohup) inherits SIGINT ignored, and the signal never arrives.
+    # the background of a non-interactive shell (a script's `cmd &`) inherits SIGINT ignored,
+    # and a job without a handler of its own rightly keeps it so (the signal never arrives).
     old = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         code = cli_main(["import-log", str(ULG), "--quiet", "--out", str(out)])
@@ -484,6 +465,32 @@ def test_one_sigint_to_a_job_without_a_handler_says_interrupted(tmp_path, monkey
     err = capsys.readouterr().err
     assert err.strip() == "yak54sim import-log: interrupted"
     assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+def test_a_suggested_fragment_never_replaces_a_file_it_did_not_write(tmp_path, capsys):
+    """``check-design --suggest --out FILE`` follows the output protocol: a file there that is
+    not a fragment it wrote is never replaced (with --force too), its own only with --force, and
+    an output that cannot be written is one line (exit 3); each refused before any flight."""
+    suggest = ["check-design", "sigma_p", "--suggest", "--out"]
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("guidance.law: l1\n")
+    for force in ([], ["--force"]):
+        assert cli_main([*suggest, str(mine), *force]) == exit_codes.BAD_INPUT
+        err = capsys.readouterr().err
+        _one_line(err)
+        assert "not a design fragment written by yak54sim" in err
+        assert mine.read_text() == "guidance.law: l1\n"
+    own = tmp_path / "own.yaml"
+    own.write_text("# check-design sigma_p --aircraft yak54 --suggest --margin 0.5\n")
+    assert cli_main([*suggest, str(own)]) == exit_codes.BAD_INPUT
+    assert "use --force" in capsys.readouterr().err
+    assert cli_main([*suggest, "/proc/no/such/fragment.yaml"]) == exit_codes.OUTPUT_ERROR
+    _one_line(capsys.readouterr().err)
+    assert cli_main([*suggest, str(own), "--force", "--margin", "0.25"]) == 0
+    assert own.read_text().startswith(
+        "# check-design sigma_p --aircraft yak54 --suggest --margin 0.25\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.yaml", "own.yaml"]
 
 
 def test_a_part_file_nested_too_deeply_is_one_line_on_resume(tiny_sweep, tmp_path, capsys):
@@ -522,17 +529,22 @@ def test_workers_above_the_cap_are_refused_in_every_job(argv, tmp_path, capsys):
 # ---- the envelope of compare-flight ----------------------------------------------------------
 
 
-@pytest.mark.slow
-def test_the_envelope_report_names_its_final_folder_and_its_rerun_command_works(tmp_path):
-    out = tmp_path / "cmp"
-    args = [
+def _envelope(runs: int, out: Path) -> list[str]:
+    """``compare-flight`` of the flight sample with an envelope of ``runs`` runs (one worker, no
+    replay) into ``out``."""
+    return [
         "compare-flight",
         str(SAMPLE / "flight.csv"),
         "--scenario",
         str(SAMPLE / "mission.yaml"),
+        *("--no-replay", "--envelope", str(runs), "--workers", "1", "--quiet", "--out", str(out)),
     ]
-    args += ["--no-replay", "--envelope", "2", "--workers", "1", "--quiet", "--out", str(out)]
-    assert cli_main(args) == 0
+
+
+@pytest.mark.slow
+def test_the_envelope_report_names_its_final_folder_and_its_rerun_command_works(tmp_path):
+    out = tmp_path / "cmp"
+    assert cli_main(_envelope(2, out)) == 0
     report = (out / "report.md").read_text()
     assert f"yak54sim sweep-rerun {out / 'envelope'} KEY" in report and ".part-" not in report
     doc = json.loads((out / "comparison.json").read_text())
@@ -545,15 +557,8 @@ def test_the_envelope_report_names_its_final_folder_and_its_rerun_command_works(
 @pytest.mark.slow
 def test_sigint_stops_the_envelopes_runs(tmp_path):
     out = tmp_path / "cmp"
-    args = [
-        "compare-flight",
-        str(SAMPLE / "flight.csv"),
-        "--scenario",
-        str(SAMPLE / "mission.yaml"),
-    ]
-    args += ["--no-replay", "--envelope", "40", "--workers", "1", "--quiet", "--out", str(out)]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "yak54sim", *args],
+        [sys.executable, "-m", "yak54sim", *_envelope(40, out)],
         cwd=ROOT,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,

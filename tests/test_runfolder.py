@@ -10,24 +10,20 @@ also injected in-process, which runs everywhere.
 from __future__ import annotations
 
 import errno
-import fcntl
 import hashlib
 import json
 import os
-import pty
-import re
-import select
 import signal
-import struct
 import subprocess
 import sys
-import termios
 import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
+from conftest import root_only
+from terminal import OnATerminal
 
 import yak54sim.sim.log
 from yak54sim import exit_codes
@@ -132,54 +128,13 @@ def test_dot_names_are_bad_input(tmp_path, name, capsys):
     assert "name" in capsys.readouterr().err
 
 
-class _OnATerminal:
-    """``yak54sim run ARGS`` with its stderr on a pseudo-terminal, where it draws its progress
-    bar in simulated seconds: the test sees the flight under way, however slow the machine."""
-
-    FLOWN = re.compile(r"\| *([1-9][0-9]*)/[0-9]+ \[")  # tqdm's "| 12/3600 [": seconds flown
-
-    def __init__(self, *args: str) -> None:
-        self.fd, terminal = pty.openpty()
-        # 24 x 100 characters (a new pseudo-terminal has no size, and tqdm draws no bar there)
-        fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "yak54sim", "run", *args],
-            cwd=ROOT,
-            stdout=subprocess.PIPE,
-            stderr=terminal,
-            text=True,
-        )
-        os.close(terminal)
-        self.err = ""
-
-    def _read(self, timeout_s: float) -> bool:
-        """Read what the terminal has within ``timeout_s``; False once it is closed."""
-        if not select.select([self.fd], [], [], timeout_s)[0]:
-            return True
-        try:
-            chunk = os.read(self.fd, 4096)
-        except OSError:  # EIO: the process closed the terminal
-            return False
-        self.err += chunk.decode(errors="replace")
-        return bool(chunk)
-
-    def wait_for_flight(self, parent: Path, timeout_s: float = 120.0) -> None:
-        """Wait until the bar shows a simulated second flown (the run's temporary folder is
-        there: it is made before flying)."""
-        t0 = time.monotonic()
-        while not self.FLOWN.search(self.err):
-            assert self.proc.poll() is None and self._read(0.2), self.err
-            assert time.monotonic() - t0 < timeout_s, self.err
-        assert any(".part-" in p.name for p in parent.iterdir())
-
-    def finish(self, timeout_s: float = 120.0) -> str:
-        """Wait for the exit; everything the process wrote to the terminal."""
-        t0 = time.monotonic()
-        while self._read(0.2) and time.monotonic() - t0 < timeout_s:
-            pass
-        self.proc.communicate(timeout=timeout_s)
-        os.close(self.fd)
-        return self.err
+def _flying(parent: Path, *args: str) -> OnATerminal:
+    """``yak54sim run ARGS`` on a terminal (tests/terminal.py), once its bar shows a simulated
+    second flown; the run's temporary folder is in ``parent`` then (it is made before flying)."""
+    cli = OnATerminal("run", *args)
+    cli.wait_for(guard_s=120.0)
+    assert any(".part-" in p.name for p in parent.iterdir())
+    return cli
 
 
 @pytest.mark.parametrize(
@@ -187,11 +142,12 @@ class _OnATerminal:
 )
 def test_a_signal_during_the_flight_keeps_what_was_flown(tmp_path, sig, code):
     out = tmp_path / "long"
-    cli = _OnATerminal(str(LOITER), "--set", "duration_s=3600", "--no-plots", "--out", str(out))
-    cli.wait_for_flight(tmp_path)
+    cli = _flying(
+        tmp_path, str(LOITER), "--set", "duration_s=3600", "--no-plots", "--out", str(out)
+    )
     proc = cli.proc
     proc.send_signal(sig)
-    err = cli.finish()
+    err = cli.finish(guard_s=120.0)
     assert proc.returncode == code, err
     assert "Traceback" not in err and "interrupted" in err
     summary = _consistent(out)
@@ -206,12 +162,18 @@ def test_an_interrupted_run_never_replaces_an_earlier_run(tmp_path):
     out = tmp_path / "run"
     assert main([str(LOITER), *SHORT, "--out", str(out)]) == 0
     before = _digest(out)
-    cli = _OnATerminal(
-        str(LOITER), "--set", "duration_s=3600", "--no-plots", "--out", str(out), "--force"
+    cli = _flying(
+        tmp_path,
+        str(LOITER),
+        "--set",
+        "duration_s=3600",
+        "--no-plots",
+        "--out",
+        str(out),
+        "--force",
     )
-    cli.wait_for_flight(tmp_path)
     cli.proc.send_signal(signal.SIGINT)
-    err = cli.finish()
+    err = cli.finish(guard_s=120.0)
     assert cli.proc.returncode == exit_codes.INTERRUPTED_SIGINT, err
     assert _digest(out) == before
     assert _consistent(tmp_path / "run.interrupted")["status"] == "interrupted"
@@ -304,27 +266,6 @@ def test_disk_full_while_writing_is_one_line_naming_the_path(tmp_path, monkeypat
     assert err.strip().count("\n") == 0 and "no space left" in err and str(out) in err
     assert _digest(out) == before
     _no_leftovers(tmp_path)
-
-
-root_only = pytest.mark.skipif(
-    os.geteuid() != 0, reason="mounting a tmpfs needs root (CI runs as root)"
-)
-
-
-@pytest.fixture
-def tmpfs(tmp_path):
-    mounts = []
-
-    def mount(options: str) -> Path:
-        where = tmp_path / f"fs{len(mounts)}"
-        where.mkdir()
-        subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)], check=True)
-        mounts.append(where)
-        return where
-
-    yield mount
-    for where in mounts:
-        subprocess.run(["umount", "-l", str(where)], check=False)
 
 
 @root_only
