@@ -55,11 +55,13 @@ IMPORT_PATHS = tuple(
 
 
 def _job_cli_paths() -> tuple[str, ...]:
-    """The front door and every subcommand's module, as the registry names them."""
+    """The front door, every subcommand's module as the registry names them, and what their
+    mains hand the job to (the run path, the sweep's)."""
     from yak54sim.cli import SUBCOMMANDS
 
     modules = ["yak54sim.cli", "yak54sim.arguments"] + [m for m, _ in SUBCOMMANDS.values()]
-    return tuple(m.replace(".", "/") + ".py" for m in modules)
+    modules += ["yak54sim.single_run", "yak54sim.sweep.runner"]
+    return tuple(sorted({m.replace(".", "/") + ".py" for m in modules}))
 
 
 def long_functions(path: Path, limit: int = LIMIT) -> list[tuple[str, int]]:
@@ -75,6 +77,8 @@ def long_functions(path: Path, limit: int = LIMIT) -> list[tuple[str, int]]:
                 walk(n, prefix + n.name + ".")
             elif isinstance(n, ast.ClassDef):
                 walk(n, prefix + n.name + ".")
+            else:  # a function under an if, a try, a with ...
+                walk(n, prefix)
 
     walk(ast.parse(path.read_text(encoding="utf-8")), "")
     return out
@@ -89,3 +93,6 @@ def test_the_measure_sees_a_long_function(tmp_path):
     body = "\n".join(f"    x{i} = {i}" for i in range(LIMIT))
     (tmp_path / "m.py").write_text(f"def short():\n    pass\n\n\ndef long():\n{body}\n")
     assert long_functions(tmp_path / "m.py") == [("long", LIMIT + 1)]
+    nested = "\n".join("    " + line for line in f"def long():\n{body}".splitlines())
+    (tmp_path / "n.py").write_text(f"if True:\n{nested}\n")
+    assert long_functions(tmp_path / "n.py") == [("long", LIMIT + 1)]

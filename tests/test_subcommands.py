@@ -1,7 +1,7 @@
 """One shape for every subcommand (issue 27, item 4): each module of the front door's table has
-one parser builder, ``build_parser(prog)``, and one ``main(argv, prog)`` that parses with it;
-no function on the job-CLI paths is over 80 lines; the frozen report of before issue 18 is a data
-file read by a loader."""
+one parser builder, ``build_parser(prog)``, and one ``main(argv, prog)`` that parses with it
+(no function on the job-CLI paths is over 80 lines: tests/test_function_length.py); the frozen
+report of before issue 18 is a data file read by a loader."""
 
 from __future__ import annotations
 
@@ -13,13 +13,6 @@ from pathlib import Path
 import pytest
 
 from yak54sim.cli import SUBCOMMANDS
-
-ROOT = Path(__file__).resolve().parents[1]
-MAX_LINES = 80
-JOB_PATHS = sorted(
-    {m for m, _ in SUBCOMMANDS.values()} | {"yak54sim.single_run", "yak54sim.sweep.runner"}
-)
-"""The subcommand modules and what their mains hand the job to (the run path, the sweep's)."""
 
 
 @pytest.mark.parametrize("name", list(SUBCOMMANDS))
@@ -40,19 +33,6 @@ def test_every_subcommand_has_one_parser_builder_and_one_main(name):
     builders = [n.name for n in tree.body if isinstance(n, ast.FunctionDef)]
     assert builders.count("build_parser") == 1
     assert not any("subcommand_parser" in ast.unparse(f) for f in mains)  # no second parser
-
-
-@pytest.mark.parametrize("module", JOB_PATHS)
-def test_no_function_on_the_job_cli_paths_is_over_80_lines(module):
-    path = Path(importlib.import_module(module).__file__)
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    long = [
-        f"{n.name} ({n.end_lineno - n.lineno + 1} lines)"
-        for n in ast.walk(tree)
-        if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))
-        and n.end_lineno - n.lineno + 1 > MAX_LINES
-    ]
-    assert long == [], f"{path.relative_to(ROOT)}: {long}"
 
 
 def test_the_report_before_issue_18_is_read_from_its_data_file():
