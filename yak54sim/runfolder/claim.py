@@ -1,11 +1,12 @@
-"""The claim every job takes on its output before any work (:class:`Claim`), and the folder that
-grows in place under it (:class:`InPlaceFolder`: a sweep)."""
+"""The claim every job takes on its output before any work (:class:`Claim`), what the outputs
+written at a commit share about it (:class:`ClaimedOutput`), and the folder that grows in place
+under it (:class:`InPlaceFolder`: a sweep)."""
 
 from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -82,6 +83,37 @@ class Claim:
     @property
     def held(self) -> bool:
         return self._lock is not None
+
+
+class ClaimedOutput:
+    """What :class:`OutputFolder` and :class:`OutputFiles` share: the :class:`Claim` they hold
+    from their ``__enter__`` until :meth:`_release`, which keeps the parent folders it made only
+    when the output was committed."""
+
+    committed: bool
+    _claim: Claim | None
+
+    def _release(self) -> None:
+        if self._claim is not None:
+            self._claim.kept = self.committed
+            self._claim.__exit__()
+            self._claim = None
+
+    @contextlib.contextmanager
+    def _released_on_error(self, where: Path) -> Iterator[None]:
+        """The rest of an ``__enter__`` after the claim: a :class:`RunFolderError` or an
+        OSError releases the claim (an OSError becomes a one-line :class:`RunFolderError`
+        naming ``where``, exit 3)."""
+        try:
+            yield
+        except RunFolderError:
+            self._release()
+            raise
+        except OSError as exc:
+            self._release()
+            raise RunFolderError(
+                io_message(exc, where, "write into"), exit_codes.OUTPUT_ERROR
+            ) from None
 
 
 class InPlaceFolder(Claim):

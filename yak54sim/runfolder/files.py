@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from yak54sim import exit_codes
-from yak54sim.runfolder.claim import Claim
+from yak54sim.runfolder.claim import Claim, ClaimedOutput
 from yak54sim.runfolder.paths import RunFolderError, absolute, check_path, io_message
 from yak54sim.runfolder.temporaries import free_sibling, identity, move, rename_new, temporary
 
@@ -23,7 +23,7 @@ def _follow(path: Path) -> Path:
     return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
-class OutputFiles:
+class OutputFiles(ClaimedOutput):
     """A set of files in one folder written together (a flight-log CSV and its sidecar; the
     generated pages of a checkout), with the output discipline of a folder: claimed (locked,
     leftovers removed, parents made), every file written first into a temporary folder in
@@ -73,10 +73,8 @@ class OutputFiles:
                 raise RunFolderError(f"{given}: exists and is not a file", exit_codes.BAD_INPUT)
             self._real[t] = real
         first = self.targets[0]
-        claim = Claim(first, self.what, anchor=self.root / first.name)
-        claim.__enter__()
-        self._claim = claim
-        try:
+        claim = self._claim = Claim(first, self.what, anchor=self.root / first.name).__enter__()
+        with self._released_on_error(self.root):
             there = [g for g, t in zip(self.given, self.targets, strict=True) if t.exists()]
             if there:
                 if not self.owned():
@@ -95,14 +93,6 @@ class OutputFiles:
             self._before = {t: identity(self._real[t]) for t in self.targets}
             self.path = temporary(self.root / first.name)
             self.path.mkdir()
-        except RunFolderError:
-            self._release()
-            raise
-        except OSError as exc:
-            self._release()
-            raise RunFolderError(
-                io_message(exc, self.root, "write into"), exit_codes.OUTPUT_ERROR
-            ) from None
         return self
 
     def staged(self, target: Path) -> Path:
@@ -175,12 +165,6 @@ class OutputFiles:
         if self.path != self.root:
             shutil.rmtree(self.path, ignore_errors=True)
         self._release()
-
-    def _release(self) -> None:
-        if self._claim is not None:
-            self._claim.kept = self.committed
-            self._claim.__exit__()
-            self._claim = None
 
 
 def write_whole(

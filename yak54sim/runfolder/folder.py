@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from yak54sim import exit_codes
-from yak54sim.runfolder.claim import Claim
+from yak54sim.runfolder.claim import Claim, ClaimedOutput
 from yak54sim.runfolder.paths import RunFolderError, check_name, io_message, read_json
 from yak54sim.runfolder.temporaries import (
     exchange,
@@ -100,7 +100,7 @@ def free_folder(parent: Path, name: str, limit: int = 10000, kind: Kind = RUN) -
     )
 
 
-class OutputFolder:
+class OutputFolder(ClaimedOutput):
     """An output folder being written; use as a context manager.
 
     ``__enter__`` checks the target, claims it (:class:`Claim`: lock, leftovers of killed jobs
@@ -151,36 +151,20 @@ class OutputFolder:
         if self._claim is not None:  # entered already (free_folder)
             return self
         check_name(self.given.name)
-        claim = Claim(self.given, self.kind.what)
-        claim.__enter__()
-        self._claim = claim
+        claim = self._claim = Claim(self.given, self.kind.what).__enter__()
         self.target = claim.target
-        try:
+        with self._released_on_error(self.target.parent):
             self._check_target()
             self.notes = list(claim.notes)
             self._before = listing(self.target)
             self.path = temporary(self.target)
             self.path.mkdir()
-        except RunFolderError:
-            self._release()
-            raise
-        except OSError as exc:
-            self._release()
-            raise RunFolderError(
-                io_message(exc, self.target.parent, "write into"), exit_codes.OUTPUT_ERROR
-            ) from None
         return self
 
     def __exit__(self, *exc_info: Any) -> None:
         if not self.committed and self.path != self.target:
             shutil.rmtree(self.path, ignore_errors=True)
         self._release()
-
-    def _release(self) -> None:
-        if self._claim is not None:
-            self._claim.kept = self.committed
-            self._claim.__exit__()
-            self._claim = None
 
     # ---- writing -----------------------------------------------------------------------------
 
