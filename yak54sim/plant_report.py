@@ -260,6 +260,7 @@ def plant_findings(
     af = plant.airframe
     v_mid = 0.5 * (af.trim_speeds_mps[0] + af.trim_speeds_mps[1])
     loops = roll_loops(aircraft, plant, v_mid, roll_power, damping) if roll_loop else ()
+    v_climb = climb_speed_mps(plant)
     return PlantFindings(
         mass_kg=plant.mass_kg,
         wing_area_m2=plant.wing_area_m2,
@@ -272,7 +273,7 @@ def plant_findings(
         trim=trims,
         roll_control_power=roll_power,
         roll_damping=damping,
-        climb_rate_full_throttle_30mps_mps=measure_climb_rate(plant, CLIMB_SPEED(plant), ic=ic),
+        climb_rate_full_throttle_30mps_mps=measure_climb_rate(plant, v_climb, ic=ic),
         stall_speed_mps=plant.stall_speed_at(h),
         cl_max=plant.cl_max,
         alpha_stall_rad=plant.alpha_stall_rad,
@@ -282,12 +283,13 @@ def plant_findings(
         bank_limit_rad=af.bank_limit_rad,
         aileron_limit_rad=af.aileron_limit_rad,
         roll_loop=loops,
-        climb_speed_mps=CLIMB_SPEED(plant),
+        climb_speed_mps=v_climb,
     )
 
 
-def CLIMB_SPEED(plant: Plant) -> float:  # noqa: N802 - a figure's name
-    """The climb rate's airspeed: 30 m/s for the YAK-54, else the trim range's lower quarter."""
+def climb_speed_mps(plant: Plant) -> float:
+    """The climb rate's airspeed, m/s: 30 m/s for the YAK-54, else the trim range's lower
+    quarter."""
     lo, hi = plant.airframe.trim_speeds_mps
     return 30.0 if plant.airframe.is_default else round(lo + 0.25 * (hi - lo), 3)
 
