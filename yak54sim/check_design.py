@@ -6,7 +6,7 @@ Usage::
     yak54sim check-design LAW [--set KEY=VALUE ...]
     yak54sim check-design --scenario FILE [--set scenario.key=VALUE ...]
     yak54sim check-design --list
-    yak54sim check-design LAW --aircraft X --suggest [--margin M] [--out FRAGMENT.yaml]
+    yak54sim check-design LAW --aircraft X --suggest [--margin M] [--out FRAGMENT.yaml [--force]]
 
 ``LAW`` is a guidance law (``guidance/design.py``) or a roll autopilot (``autopilot/design.py``,
 ``sta``). ``--set`` takes the law's Params fields (or their ``_deg``/``_dps`` names, in degrees)
@@ -23,6 +23,9 @@ With ``--suggest`` the law's gains are derived from the thesis's conditions on t
 ``--aircraft`` (its identified roll-loop tau, speed range and bank limit, with ``--margin``),
 checked, and flown on a 200 m capture (:mod:`yak54sim.suggest`); the scenario fragment is
 printed and, with ``--out``, written (``run-scenario FILE --set @FRAGMENT.yaml`` applies it).
+The fragment file follows every job's output protocol (yak54sim/runfolder/): claimed before
+anything is flown (a read-only or full disk is one line, exit 3), written whole, and an existing
+file replaced only with ``--force`` and only when it is a fragment ``--suggest`` wrote.
 
 Exit status: 0 when every gating condition holds (and every turn fits), 1 when one fails, 2 on
 bad input (unknown law, unknown parameter, value out of range, unreadable scenario).
@@ -34,13 +37,17 @@ import argparse
 import json
 import sys
 from collections.abc import Mapping, Sequence
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from autopilot import design as autopilot_design
 from guidance import design as guidance_design
 from yak54sim.arguments import jsonable, number, output_path, subcommand_parser
 from yak54sim.core.design import DesignInputError, DesignReport
 from yak54sim.exit_codes import BAD_INPUT, FAILED, OK
+
+if TYPE_CHECKING:
+    from yak54sim.runfolder import OutputFiles
 
 
 def laws() -> list[str]:
@@ -178,15 +185,30 @@ def build_parser(prog: str = "yak54sim check-design") -> argparse.ArgumentParser
     parser.add_argument(
         "--out", type=output_path, help="with --suggest: write the scenario fragment there"
     )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="with --out: replace an earlier fragment written by --suggest (only that)",
+    )
     return parser
+
+
+FRAGMENT_HEAD = "# check-design "
+"""How a fragment written by ``--suggest`` begins (its first line names the command): an
+existing ``--out`` file that begins otherwise is not this job's and is never replaced."""
+
+
+def _is_fragment(path: Path) -> bool:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return fh.readline().startswith(FRAGMENT_HEAD)
+    except (OSError, UnicodeDecodeError):
+        return False
 
 
 def _suggest(args: argparse.Namespace, prog: str) -> int:
     """``--suggest``: derive, check, fly; print (and write) the fragment."""
     from yak54sim import suggest as sg
-    from yak54sim.sim import safe_yaml
-    from yak54sim.sim.aircraft import AirframeError
-    from yak54sim.sim.plant import PlantError
 
     if args.law not in sg.SUGGESTABLE:
         print(
@@ -195,6 +217,36 @@ def _suggest(args: argparse.Namespace, prog: str) -> int:
             file=sys.stderr,
         )
         return BAD_INPUT
+    if args.out is None:
+        return _suggest_into(None, args, prog)
+    from yak54sim.runfolder import OutputFiles, RunFolderError
+
+    try:  # the fragment file is claimed before anything is flown
+        with OutputFiles(
+            [args.out],
+            owned=lambda: _is_fragment(args.out),
+            force=args.force,
+            what="design fragment",
+        ) as files:
+            for note in files.notes:
+                print(f"{prog}: note: {note}", file=sys.stderr)
+            code = _suggest_into(files, args, prog)
+            if files.staged(args.out).is_file():  # a suggestion was made (held or not)
+                files.commit()
+            return code
+    except RunFolderError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return exc.code
+
+
+def _suggest_into(files: OutputFiles | None, args: argparse.Namespace, prog: str) -> int:
+    """Derive, check and fly ``args.law``'s suggestion; print it, and stage the fragment in the
+    claimed ``files`` (``--out``'s; None: none)."""
+    from yak54sim import suggest as sg
+    from yak54sim.sim import safe_yaml
+    from yak54sim.sim.aircraft import AirframeError
+    from yak54sim.sim.plant import PlantError
+
     aircraft = args.aircraft or "yak54"
     try:
         s = sg.suggest(args.law, aircraft, margin=args.margin)
@@ -232,12 +284,9 @@ def _suggest(args: argparse.Namespace, prog: str) -> int:
         )
         for line in s.warnings():
             print(line)
-    if args.out is not None:
-        args.out.write_text(
-            f"# check-design {s.law} --aircraft {s.aircraft} --suggest --margin {s.margin:g}\n"
-            + text,
-            encoding="utf-8",
-        )
+    if files is not None:
+        head = f"{FRAGMENT_HEAD}{s.law} --aircraft {s.aircraft} --suggest --margin {s.margin:g}\n"
+        files.stage(args.out, lambda p: p.write_text(head + text, encoding="utf-8"))
     return OK if s.passed else FAILED
 
 
@@ -257,8 +306,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim check-design")
         parser.error("a LAW is required (or --scenario FILE, or --list)")
     if args.suggest:
         return _suggest(args, prog)
-    if args.aircraft or args.out:
-        parser.error("--aircraft and --out go with --suggest")
+    if args.aircraft or args.out or args.force:
+        parser.error("--aircraft, --out and --force go with --suggest")
     try:
         report = check(args.law, parse_sets(args.sets))
     except DesignInputError as exc:
