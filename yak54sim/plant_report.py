@@ -23,7 +23,7 @@ import json
 import math
 import sys
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 from yak54sim.analysis.findings import FILE
@@ -54,7 +54,7 @@ def max_level_speed(
 
     def ok(v: float) -> bool:
         try:
-            plant.reset(InitialConditions(**{**ic.__dict__, "airspeed_mps": v}))
+            plant.reset(replace(ic, airspeed_mps=v))
         except TrimRangeError:
             return False
         return True
@@ -203,9 +203,8 @@ class PlantFindings:
     keeps its first name), m/s."""
 
 
-def _trim_row(plant: Plant, v: float, ic: InitialConditions | None = None) -> TrimRow:
-    base = ic if ic is not None else InitialConditions()
-    t = plant.reset(InitialConditions(**{**base.__dict__, "airspeed_mps": v}))
+def _trim_row(plant: Plant, v: float, ic: InitialConditions) -> TrimRow:
+    t = plant.reset(replace(ic, airspeed_mps=v))
     return TrimRow(
         airspeed_mps=v,
         alpha_rad=t.alpha_rad,
