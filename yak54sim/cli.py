@@ -113,16 +113,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     # to regenerate it short of removing the build)
     if name != "docs" and not _build_is_fresh("yak54sim"):
         return FAILED
-    module = importlib.import_module(SUBCOMMANDS[name][0])
+    return _call(SUBCOMMANDS[name][0], rest, f"yak54sim {name}")
+
+
+def _call(module_name: str, argv: Sequence[str], prog: str) -> int:
+    """``main(argv, prog)`` of the subcommand module ``module_name``; its exit code. A Ctrl-C
+    that reaches here is said in one line (exit 130)."""
+    module = importlib.import_module(module_name)
     signals_before = signals_received()
     try:
-        return int(module.main(rest, prog=f"yak54sim {name}"))
+        return int(module.main(list(argv), prog=prog))
     except KeyboardInterrupt:
         # a job's handler took the first Ctrl-C (the second abandons the job); a job without
         # one is stopped by the first, and what it was writing is not written
         twice = signals_received() > signals_before
         print(
-            f"yak54sim {name}: " + ("interrupted twice: abandoned" if twice else "interrupted"),
+            f"{prog}: " + ("interrupted twice: abandoned" if twice else "interrupted"),
             file=sys.stderr,
         )
         return INTERRUPTED_SIGINT
@@ -143,9 +149,7 @@ def _build_is_fresh(prog: str) -> bool:
 
 def run_scenario_main() -> int:
     """Console entry point ``run-scenario`` (the design card's name for ``yak54sim run``)."""
-    from yak54sim.run import main as run_main
-
     protect_streams()
     if not _build_is_fresh("run-scenario"):
         return FAILED
-    return int(run_main(sys.argv[1:], prog="run-scenario"))
+    return _call(SUBCOMMANDS["run"][0], sys.argv[1:], "run-scenario")
