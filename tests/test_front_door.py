@@ -70,3 +70,26 @@ def test_report_json_carries_the_figures_the_text_prints(capsys):
 
     text = format_report(figures)
     assert f"{figures['max_level_speed_mps']:.1f} m/s" in text
+
+
+@pytest.mark.parametrize("entry", ["yak54sim run", "run-scenario"])
+def test_a_ctrl_c_outside_a_jobs_handler_is_one_line_in_both_front_doors(
+    entry, monkeypatch, capsys
+):
+    """A KeyboardInterrupt the job's own handler did not take (before it is installed, or a job
+    without one) is said in one line, exit 130, through ``yak54sim run`` and ``run-scenario``
+    alike."""
+    import yak54sim.cli as cli
+    import yak54sim.run
+
+    def interrupted(argv, prog):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(yak54sim.run, "main", interrupted)
+    if entry == "run-scenario":
+        monkeypatch.setattr(sys, "argv", ["run-scenario", "scenarios/loiter.yaml"])
+        code = cli.run_scenario_main()
+    else:
+        code = main(["run", "scenarios/loiter.yaml"])
+    assert code == exit_codes.INTERRUPTED_SIGINT
+    assert capsys.readouterr().err == f"{entry}: interrupted\n"
