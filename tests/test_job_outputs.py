@@ -182,15 +182,6 @@ JOBS = [
     ),
 ]
 FOLDER_JOBS = [j for j in JOBS if j.kind == "folder"]
-CH3 = (
-    "ch3_sigma_p_small",
-    "ch3_sigma_p_large",
-    "ch3_sigma_p_circles",
-    "ch3_sigma_p_loiter",
-    "ch3_sigma_c_offset",
-    "ch3_sigma_c_curved",
-    "ch3_sigma_c_loiter",
-)
 BY_NAME = {j.name: j for j in JOBS}
 
 
@@ -476,7 +467,10 @@ def _long(job: Job, out: Path, ctx: dict) -> list[str]:
     if job.name == "reproduce":
         args[args.index("ch3_sigma_p_small")] = "ch3_*"  # seven experiments, one at a time
     if job.name == "calibrate":  # seven experiments on four grid points, one run at a time
-        args[args.index("ch3_sigma_p_small")] = ",".join(CH3)
+        from yak54sim.reproduce.experiments import by_key
+
+        ch3 = [key for key in by_key() if key.startswith("ch3_")]  # reproduce's ch3_*
+        args[args.index("ch3_sigma_p_small")] = ",".join(ch3)
         args[args.index("cg")] = "cg,fin"
         args[args.index("--cy0=-0.013")] = "--cy0=-0.013,-0.007"
     if job.name == "sweep":
