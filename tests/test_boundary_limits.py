@@ -287,8 +287,22 @@ def test_every_plan_row_is_its_scenarios_resolved_yaml(name):
         s = Sweep.load(ROOT / "scenarios" / "sweeps" / f"{name}.yaml").with_runs(8).loaded
     plan = build_plan(s)
     assert len(plan) >= 8
-    for text in plan["scenario_yaml"]:
+    drawn = [c for c in plan.columns if "." in c]  # the varied and compared keys
+    assert drawn
+    for _, row in plan.iterrows():
+        text = row["scenario_yaml"]
         assert text == scenario_from_dict(safe_yaml.load(text)).to_yaml()
+        doc = safe_yaml.load(text)  # and it is this row's scenario: its seed, its draw
+        assert doc["seed"] == row["seed"]
+        for key in drawn:
+            assert _at(doc, key) == row[key], (row["key"], key)
+
+
+def _at(doc, key: str):
+    """The value at the dotted ``key`` of a scenario document (a number indexes a list)."""
+    for part in key.split("."):
+        doc = doc[int(part)] if isinstance(doc, list) else doc[part]
+    return doc
 
 
 # ---------------------------------------------------------------- calibrate's grid
