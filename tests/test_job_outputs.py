@@ -17,7 +17,6 @@ beside the output; a symlinked output followed, the link kept; SIGINT keeping wh
 from __future__ import annotations
 
 import hashlib
-import os
 import shutil
 import signal
 import subprocess
@@ -28,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from conftest import root_only
 from terminal import OnATerminal
 
 from yak54sim import exit_codes
@@ -182,15 +182,6 @@ JOBS = [
     ),
 ]
 FOLDER_JOBS = [j for j in JOBS if j.kind == "folder"]
-CH3 = (
-    "ch3_sigma_p_small",
-    "ch3_sigma_p_large",
-    "ch3_sigma_p_circles",
-    "ch3_sigma_p_loiter",
-    "ch3_sigma_c_offset",
-    "ch3_sigma_c_curved",
-    "ch3_sigma_c_loiter",
-)
 BY_NAME = {j.name: j for j in JOBS}
 
 
@@ -422,26 +413,6 @@ def test_a_symlinked_output_is_followed_and_the_link_kept(job, ctx, tmp_path):
 
 # ---- full and read-only file systems (a real tmpfs: root only) ---------------------------------
 
-root_only = pytest.mark.skipif(
-    os.geteuid() != 0, reason="mounting a tmpfs needs root (CI runs as root)"
-)
-
-
-@pytest.fixture
-def tmpfs(tmp_path):
-    mounts: list[Path] = []
-
-    def mount(options: str) -> Path:
-        where = tmp_path / f"fs{len(mounts)}"
-        where.mkdir()
-        subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)], check=True)
-        mounts.append(where)
-        return where
-
-    yield mount
-    for where in mounts:
-        subprocess.run(["umount", "-l", str(where)], check=False)
-
 
 @root_only
 @pytest.mark.parametrize("job", flown([j for j in JOBS if j.force]))
@@ -496,7 +467,10 @@ def _long(job: Job, out: Path, ctx: dict) -> list[str]:
     if job.name == "reproduce":
         args[args.index("ch3_sigma_p_small")] = "ch3_*"  # seven experiments, one at a time
     if job.name == "calibrate":  # seven experiments on four grid points, one run at a time
-        args[args.index("ch3_sigma_p_small")] = ",".join(CH3)
+        from yak54sim.reproduce.experiments import by_key
+
+        ch3 = [key for key in by_key() if key.startswith("ch3_")]  # reproduce's ch3_*
+        args[args.index("ch3_sigma_p_small")] = ",".join(ch3)
         args[args.index("cg")] = "cg,fin"
         args[args.index("--cy0=-0.013")] = "--cy0=-0.013,-0.007"
     if job.name == "sweep":
