@@ -136,6 +136,39 @@ def test_the_issues_weak_winner_is_no_clear_difference():
     assert "no clear difference" in head.text() and "8 of 12" in head.text()
 
 
+def test_an_interval_beyond_the_margin_that_fails_holm_is_said_so_everywhere():
+    """Issue 24's 10/6/0 case: the shift's interval lies beyond the margin on one side, the test
+    does not survive the family's correction. No winner, and neither "no clear difference": the
+    paired table's words and the headline both say which variant the interval favours."""
+    import dataclasses
+
+    from yak54sim.sweep.findings import PairedVerdict
+    from yak54sim.sweep.report import _verdict_words
+
+    rng = np.random.default_rng(12)
+    base = rng.normal(20.0, 4.0, 12)
+    d = np.array([-4.0, -3.5, -3.0, -2.5, -2.0, -1.8, -1.5, -1.0, 0.8, 1.0, 1.2, 1.5])
+    res = _table({"l1": {"window_y_max_m": base + d}, "sigma_p": {"window_y_max_m": base}})
+    roles = stats.roles(["window_y_max_m"])
+    fam = stats.family(res, roles, ["l1", "sigma_p"])
+    c = fam.get("window_y_max_m", "l1", "sigma_p")
+    assert c.ahead() == "" and c.ahead_text() == ""  # the interval reaches into the margin
+    c = dataclasses.replace(c, shift=stats.Interval(-2.0, -3.0, -1.0), p_adj=0.12)
+    assert c.ahead() == "l1" and not c.a_wins()
+    assert stats._swap(c).ahead() == "l1"
+    assert dataclasses.replace(c, p_adj=0.01).a_wins()
+    words = (
+        "l1 ahead by more than 0.5 m in the interval, not significant in the family (Holm p 0.12)"
+    )
+    assert _verdict_words(PairedVerdict(c, "")) == words
+    head = stats.Headline("window_y_max_m", "l1", "sigma_p", c, 9)
+    assert not head.resolved and not head.equal
+    assert f"{words}, against sigma_p (the runner-up)" in head.text()
+    assert "no clear difference" not in head.text()
+    up = dataclasses.replace(c, direction="higher", shift=stats.Interval(2.0, 1.0, 3.0))
+    assert up.ahead() == "l1" and stats._swap(up).ahead() == "l1"
+
+
 def test_direction_higher_and_descriptive_metrics():
     rng = np.random.default_rng(2)
     x = rng.normal(0.0, 1.0, 40)

@@ -387,8 +387,9 @@ def paired_differences(
 
 
 def _shift_bar(ax, y: float, c: Any, left: float, right: float) -> None:
-    """The shift of comparison ``c`` and its interval on line ``y``, clipped to [left, right]
-    (an infinite end as an arrow to the edge on its side)."""
+    """The shift of comparison ``c`` (a ``stats.Paired``) and its interval on line ``y``,
+    clipped to [left, right] (an infinite end as an arrow to the edge on its side); blue when
+    the interval lies beyond the margin (``c.ahead()``), green inside it."""
     s = c.shift
     if math.isnan(s.value):
         return
@@ -397,7 +398,7 @@ def _shift_bar(ax, y: float, c: Any, left: float, right: float) -> None:
         return min(max(x, left), right)
 
     m = c.margin
-    beyond = bool(s.low > m or s.high < -m)
+    beyond = bool(c.ahead())
     inside = math.isfinite(s.low) and math.isfinite(s.high) and -m <= s.low and s.high <= m
     color = "C0" if beyond else "C2" if inside else "k"
     lo = clip(s.low) if not math.isnan(s.low) else clip(s.value)

@@ -303,23 +303,7 @@ def _verdict_words(v: PairedVerdict) -> str:
         return f"equal within {v.test.margin_text()}"
     if not v.test.in_family:
         return "no verdict possible at this n"
-    ahead = _ahead_in_interval(v.test)
-    if ahead:
-        return (
-            f"{ahead} ahead by more than {v.test.margin_text()} in the interval, not "
-            f"significant in the family (Holm p {v.test.p_adj:.2g})"
-        )
-    return "no clear difference"
-
-
-def _ahead_in_interval(c: Any) -> str:
-    """The variant the shift's interval favours beyond the margin (``""``: neither): the
-    interval's words when the test does not survive Holm's correction (issue 24: a law that
-    crashes where the other does not is not "no clear difference" when its interval says so)."""
-    below, above = c.shift.high < -c.margin, c.shift.low > c.margin  # of a - b
-    if c.direction == "lower":
-        return c.a if below else c.b if above else ""
-    return c.a if above else c.b if below else ""
+    return v.test.ahead_text() or "no clear difference"
 
 
 def _paired_row(v: PairedVerdict) -> list[Any]:

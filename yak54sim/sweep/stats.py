@@ -601,16 +601,24 @@ class Paired:
     """p after the report's family-wise correction (:data:`CORRECTION`; NaN: not in the
     family)."""
 
+    def ahead(self) -> str:
+        """The variant the shift's interval favours by more than the margin: ``a`` when the
+        interval lies beyond the margin on a's side, ``b`` on b's, ``""`` when it reaches
+        inside +- the margin or there is none. A win (:meth:`a_wins`) needs the corrected test
+        too; without it the report says "ahead in the interval, not significant"."""
+        d, m = self.shift, self.margin
+        if math.isnan(d.low) or math.isnan(d.high):
+            return ""
+        below, above = d.high < -m, d.low > m  # of a - b
+        if self.direction == "lower":
+            return self.a if below else self.b if above else ""
+        return self.a if above else self.b if below else ""
+
     def a_wins(self) -> bool:
         """a is better by more than the margin: the shift's interval lies beyond the margin on
-        a's side, and the corrected test passes at :data:`ALPHA`."""
-        d = self.shift
-        m = self.margin
-        side = d.high < -m if self.direction == "lower" else d.low > m
+        a's side (:meth:`ahead`), and the corrected test passes at :data:`ALPHA`."""
         return (
-            not math.isnan(d.low)
-            and not math.isnan(d.high)
-            and bool(side)
+            self.ahead() == self.a
             and self.in_family
             and math.isfinite(self.p_adj)
             and self.p_adj < ALPHA
@@ -639,6 +647,18 @@ class Paired:
     def margin_text(self) -> str:
         unit = f" {self.unit}" if self.unit else ""
         return f"{self.margin:g}{unit}"
+
+    def ahead_text(self) -> str:
+        """The words of an interval beyond the margin whose test does not survive the family's
+        correction ("a ahead by more than 0.5 m in the interval, not significant in the family
+        (Holm p 0.12)"); ``""`` when the interval is not beyond the margin."""
+        who = self.ahead()
+        if not who:
+            return ""
+        return (
+            f"{who} ahead by more than {self.margin_text()} in the interval, not significant "
+            f"in the family ({CORRECTION} p {self.p_adj:.2g})"
+        )
 
 
 def paired(
@@ -897,6 +917,8 @@ class Headline:
                 f"no verdict possible between {self.best} (ranked best) and {self.runner_up} "
                 f"at n = {c.n}"
             )
+        elif c.ahead():
+            verdict = f"{c.ahead_text()}, against {self.runner_up} (the runner-up)"
         else:
             verdict = f"no clear difference between {self.best} (ranked best) and {self.runner_up}"
         return f"`{self.metric}` ({c.direction} is better): {verdict}: {self.numbers()}"
