@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import os
 import signal
+import sys
 import time
 
 from guidance import registry
@@ -121,8 +122,11 @@ def register() -> None:
 
 def unregister() -> None:
     """Remove them again, so other tests of this process see only the real laws (the registry
-    has no public removal: a user law lives as long as its process)."""
+    has no public removal: a user law lives as long as its process). The plugin module is
+    forgotten too (``sys.modules``), so a later import of ``sweep_fault_plugin`` (a sweep
+    file's ``plugins:`` check in this process) registers them again, as its first did."""
     for name in NAMES:
         registry._USER.pop(name, None)
     for name in METRICS:
         run_metrics.unregister(name)
+    sys.modules.pop("sweep_fault_plugin", None)

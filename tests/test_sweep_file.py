@@ -220,3 +220,21 @@ def test_fuzz_hostile_sweep_files_give_a_sweep_error(tmp_path, text):
             load_sweep(path)
         except SweepError as exc:
             assert str(exc).startswith(str(path))
+
+
+def test_the_fault_plugin_registers_its_laws_again_after_a_test_removed_them(tmp_path):
+    """A sweep file naming ``plugins: [sweep_fault_plugin]`` loads in a process where an
+    earlier test registered the fault laws and removed them again (``fault_laws``): removing
+    them forgets the plugin module too, so the sweep's import of it registers them again."""
+    import importlib
+
+    import sweep_faults
+
+    importlib.import_module("sweep_fault_plugin")  # registers them, as a sweep's check does
+    sweep_faults.unregister()  # what a fault_laws test leaves behind
+    path = _sweep(tmp_path, extra="compare:\n  guidance.law: [sigma_p, test_fragile]\n")
+    path.write_text(path.read_text() + "plugins: [sweep_fault_plugin]\n", encoding="utf-8")
+    try:
+        assert load_sweep(path).spec.compare.labels() == ["sigma_p", "test_fragile"]
+    finally:
+        sweep_faults.unregister()

@@ -171,9 +171,9 @@ compare:
 @pytest.fixture(scope="module")
 def crash_sweep(tmp_path_factory):
     """sigma_p, l1 and test_fragile (sigma_p, crashing on the draws that start more than 200 m
-    off the path) on the same 16 draws. The laws are registered here for the sweep file's check
-    (the plugin registers them on its first import only, and another test of this process may
-    have imported it and unregistered them since)."""
+    off the path) on the same 16 draws. The laws are registered in this process for the
+    fixture's lifetime, as the ``fault_laws`` fixture does for one test (the workers register
+    them by importing the plugin)."""
     import sweep_faults
 
     sweep_faults.register()
@@ -211,6 +211,7 @@ def test_a_crashing_law_loses_where_it_crashes(crash_sweep):
     c = v.test
     assert (c.a_better, c.ties, c.b_better) == (crashed, 16 - crashed, 0)
     assert c.shift.high < -c.margin  # the interval favours sigma_p, beyond the margin
+    assert c.ahead() == "sigma_p"
     # the verdict follows the interval: a win when the test survives Holm's correction over the
     # family, else "ahead in the interval, not significant"; never "no clear difference"
     words = _verdict_words(v)
