@@ -414,11 +414,9 @@ def sweep_from_data(data: Any, path: str | Path, text: str | None = None) -> Loa
     """A sweep built in code (a job that is a sweep: the wind study, the flight envelope), with
     every check of :func:`load_sweep`. ``path``: where its file is (or will be) written, the
     folder a relative ``base`` is found from; ``text``: the file's text (default: ``data`` as
-    YAML)."""
-    from yak54sim.pool import run_metrics
-    from yak54sim.sim.metrics import Metrics
-    from yak54sim.sim.scenario import ScenarioError, load_scenario, perturb, scenario_from_dict
-
+    YAML). The checks, in the order their errors are listed: the schema, the plugins and the
+    base (each stops the checks), then ``set:``, ``vary:``, the design, ``compare:`` and the
+    figures (every problem of these named at once)."""
     source = str(path)
     p = Path(path)
     if not isinstance(data, Mapping):
@@ -429,8 +427,21 @@ def sweep_from_data(data: Any, path: str | Path, text: str | None = None) -> Loa
         spec = SweepFile.model_validate(dict(data))
     except ValidationError as exc:
         raise SweepError(source, _pydantic_errors(exc)) from None
+    _import_plugins(spec, source)
+    base, errors = _with_set(spec, _base_scenario(spec, p, source))
+    errors += _vary_problems(spec, base)
+    errors += _design_problems(spec, float(base.duration_s))
+    errors += _compare_problems(spec, base)
+    errors += _figure_key_problems(spec)
+    if errors:
+        raise SweepError(source, errors)
+    return LoadedSweep(spec=spec, path=p, base=base, text=text)
 
-    errors: list[tuple[str, str]] = []
+
+def _import_plugins(spec: SweepFile, source: str) -> None:
+    """Import the modules of ``plugins:`` (user laws and metric functions register themselves);
+    :class:`SweepError` naming each that cannot be imported."""
+    errors = []
     for i, module in enumerate(spec.plugins):
         try:
             importlib.import_module(module)
@@ -439,26 +450,47 @@ def sweep_from_data(data: Any, path: str | Path, text: str | None = None) -> Loa
     if errors:
         raise SweepError(source, errors)
 
+
+def _base_scenario(spec: SweepFile, p: Path, source: str) -> Any:
+    """The base scenario (a file found from the sweep file's folder, or a mapping);
+    :class:`SweepError` when it is not valid."""
+    from yak54sim.sim.scenario import ScenarioError, load_scenario, scenario_from_dict
+
     try:
         if isinstance(spec.base, str):
             base_path = Path(spec.base)
             if not base_path.is_absolute():
                 base_path = p.parent / base_path
-            base = load_scenario(base_path)
-        else:
-            base = scenario_from_dict(spec.base, f"{source}: base")
+            return load_scenario(base_path)
+        return scenario_from_dict(spec.base, f"{source}: base")
     except ScenarioError as exc:
         raise SweepError(source, [("base", _scenario_msg(exc))]) from None
 
-    for key in spec.set:
-        if key in RESERVED_KEYS:
-            errors.append((f"set.{key}", "set by the sweep for each run; it cannot be set"))
+
+def _with_set(spec: SweepFile, base: Any) -> tuple[Any, list[tuple[str, str]]]:
+    """(the base with ``set:`` applied, the problems of ``set:``: a key the sweep sets itself, a
+    value the scenario refuses; the base as it was when there are any)."""
+    from yak54sim.sim.scenario import ScenarioError, perturb
+
+    errors = [
+        (f"set.{key}", "set by the sweep for each run; it cannot be set")
+        for key in spec.set
+        if key in RESERVED_KEYS
+    ]
     if not errors and spec.set:
         try:
             base = perturb(base, spec.set)
         except ScenarioError as exc:
             errors.append(("set", _scenario_msg(exc)))
+    return base, errors
 
+
+def _vary_problems(spec: SweepFile, base: Any) -> list[tuple[str, str]]:
+    """Each ``vary:`` key the sweep sets itself, or whose distribution's values the base
+    scenario refuses (checked on the distribution's example value)."""
+    from yak54sim.sim.scenario import ScenarioError, perturb
+
+    errors = []
     for key, dist in spec.vary.items():
         if key in RESERVED_KEYS:
             errors.append((f"vary.{key}", "set by the sweep for each run; it cannot be varied"))
@@ -467,6 +499,13 @@ def sweep_from_data(data: Any, path: str | Path, text: str | None = None) -> Loa
             perturb(base, {key: dist.example()})
         except ScenarioError as exc:
             errors.append((f"vary.{key}", _scenario_msg(exc)))
+    return errors
+
+
+def _design_problems(spec: SweepFile, duration_s: float) -> list[tuple[str, str]]:
+    """The sampler against the runs and keys, the plan's size against its cap, and the steady
+    window against the run's ``duration_s``."""
+    errors = []
     if spec.sampler in ("sobol", "saltelli") and spec.drawn_keys() and spec.runs & (spec.runs - 1):
         errors.append(
             ("runs", f"runs = {spec.runs}: the {spec.sampler} sampler needs a power of two")
@@ -500,28 +539,45 @@ def sweep_from_data(data: Any, path: str | Path, text: str | None = None) -> Loa
     too_big = plan_size_problem(spec)
     if too_big is not None:
         errors.append(("runs", too_big))
-    if spec.steady_from_s is not None and spec.steady_from_s >= float(base.duration_s):
+    if spec.steady_from_s is not None and spec.steady_from_s >= duration_s:
         errors.append(
             (
                 "steady_from_s",
                 f"{spec.steady_from_s:g} s is not before the end of the run "
-                f"(duration_s = {float(base.duration_s):g} s)",
+                f"(duration_s = {duration_s:g} s)",
             )
         )
+    return errors
 
-    if spec.compare is not None:
-        where = spec.compare.key() or "sets"
-        for label, changes in spec.compare.variants():
-            bad = [k for k in changes if k in RESERVED_KEYS]
-            if bad:
-                errors.append((f"compare.{where}.{label}", f"{bad[0]} is set by the sweep"))
-                continue
-            try:
-                perturb(base, changes)
-            except ScenarioError as exc:
-                errors.append((f"compare.{where}: {label}", _scenario_msg(exc)))
-        errors += drawn_and_compared(spec)
 
+def _compare_problems(spec: SweepFile, base: Any) -> list[tuple[str, str]]:
+    """Each compared variant that sets a key the sweep sets itself or that the base scenario
+    refuses, and every key both drawn and compared."""
+    from yak54sim.sim.scenario import ScenarioError, perturb
+
+    if spec.compare is None:
+        return []
+    errors = []
+    where = spec.compare.key() or "sets"
+    for label, changes in spec.compare.variants():
+        bad = [k for k in changes if k in RESERVED_KEYS]
+        if bad:
+            errors.append((f"compare.{where}.{label}", f"{bad[0]} is set by the sweep"))
+            continue
+        try:
+            perturb(base, changes)
+        except ScenarioError as exc:
+            errors.append((f"compare.{where}: {label}", _scenario_msg(exc)))
+    return errors + drawn_and_compared(spec)
+
+
+def _figure_key_problems(spec: SweepFile) -> list[tuple[str, str]]:
+    """The per-run metric functions (registered, each named once), the figures the sweep's
+    settings name (:func:`figure_problems`) and the retention metric."""
+    from yak54sim.pool import run_metrics
+    from yak54sim.sim.metrics import Metrics
+
+    errors = []
     for i, name in enumerate(spec.metrics):
         try:
             run_metrics.get(name)
@@ -538,9 +594,7 @@ def sweep_from_data(data: Any, path: str | Path, text: str | None = None) -> Loa
                 f"unknown metric {spec.keep_logs.metric!r}; known: {', '.join(metric_names)}",
             )
         )
-    if errors:
-        raise SweepError(source, errors)
-    return LoadedSweep(spec=spec, path=p, base=base, text=text)
+    return errors
 
 
 def figure_directions(spec: SweepFile) -> dict[str, str]:
