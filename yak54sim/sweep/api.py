@@ -289,60 +289,32 @@ class SweepResult:
         (over ``variant``), and ``key``, ``status``, ``reason``, ``wall_s``, ``log_kept``
         (over all). ``ds.to_netcdf(path)`` writes it (the sweep extra's h5netcdf engine:
         int64 seeds, unicode text)."""
-        import numpy as np
         import pandas as pd
         import xarray as xr
 
-        from yak54sim.sim.metrics import metric_rows
         from yak54sim.sweep.plan import FIXED_COLUMNS
-        from yak54sim.sweep.stats import roles
 
         meta = self.meta
         frame = self.frame()
         plan = store.read_plan(self.folder).drop(columns=["scenario_yaml"])
         metrics = self.metric_names()
-        variants = [v for v in meta["variants"] if v in set(plan["variant"])]
-        grid_keys = [k for k in meta.get("grid") or _grid_keys(meta) if k in plan.columns]
-        reps = int(meta.get("replicates") or 1)
-        dims = ["draw", *grid_keys, *(["replicate"] if reps > 1 else []), "variant"]
-        index_of = {"draw": "draw", "replicate": "replicate", "variant": "variant"}
-        levels: dict[str, list[Any]] = {
-            "draw": sorted(int(v) for v in plan["draw"].unique()),
-            "replicate": list(range(reps)),
-            "variant": variants,
-        }
-        for k in grid_keys:
-            given = meta["vary"][k].get("values", [])
-            levels[k] = [v for v in given if v in set(plan[k])] or sorted(set(plan[k]))
-            index_of[k] = k
+        dims, levels, grid_keys = _design_axes(meta, plan)
         joined = plan.merge(
             frame.drop(columns=[c for c in frame.columns if c in plan.columns and c != "key"]),
             on="key",
             how="left",
         )
         full = pd.MultiIndex.from_product([levels[d] for d in dims], names=dims)
-        wide = joined.set_index([index_of[d] for d in dims]).reindex(full)
+        wide = joined.set_index(dims).reindex(full)
         shape = tuple(len(levels[d]) for d in dims)
 
-        def grid(column: str) -> np.ndarray:
+        def grid(column: str) -> Any:
             return wide[column].to_numpy().reshape(shape)
 
-        definitions = {row[0]: row[2] for row in metric_rows()}
-        role = {
-            r.name: r
-            for r in roles(metrics, meta.get("directions"), meta.get("units"), meta.get("margin"))
+        data_vars = {
+            m: (dims, grid(m).astype(float), attrs)
+            for m, attrs in _metric_attrs(meta, metrics).items()
         }
-        data_vars = {}
-        for m in metrics:
-            attrs: dict[str, Any] = {
-                "units": role[m].unit,
-                "direction": role[m].direction,
-            }
-            if role[m].compared:
-                attrs["margin"] = role[m].margin
-            if m in definitions:
-                attrs["definition"] = definitions[m]
-            data_vars[m] = (dims, grid(m).astype(float), attrs)
         coords: dict[str, Any] = {d: levels[d] for d in dims}
         fixed = {*FIXED_COLUMNS, *metrics, *grid_keys} - {"key", "run", "seed"}
         for column in [c for c in wide.columns if c not in fixed]:
@@ -351,20 +323,7 @@ class SweepResult:
             else:
                 along, values = _reduce(grid(column), dims)
             coords[column] = (along, _plain(values))
-        attrs = {
-            "sweep": meta["name"],
-            "sampler": meta["sampler"],
-            "seed": int(meta["seed"]),
-            "replicates": reps,
-            "grid": ", ".join(grid_keys),
-        }
-        capture = meta.get("capture") or {}
-        for name in ("band_m", "hold_s"):
-            if name in capture:
-                attrs[f"capture_{name}"] = float(capture[name])
-        if meta.get("success"):
-            attrs["success"] = f"{meta['success']['figure']} {meta['success']['threshold']!r}"
-        return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+        return xr.Dataset(data_vars, coords=coords, attrs=_dataset_attrs(meta, grid_keys))
 
     def traces(self) -> xr.DataArray:
         """The true cross-track error y(t) of every recorded run at the sweep's trace rate
@@ -400,6 +359,68 @@ class SweepResult:
 ROW_COLUMNS = ("key", "status", "reason", "wall_s", "log_kept")
 """Columns of a row's own record: coordinates over every dimension of the Dataset, even where
 they happen to be the same along one."""
+
+
+def _design_axes(
+    meta: Mapping[str, Any], plan: pd.DataFrame
+) -> tuple[list[str], dict[str, list[Any]], list[str]]:
+    """(the Dataset's dimensions: ``draw``, each grid key, ``replicate`` with replicates > 1,
+    ``variant``; the levels of each, in the sweep's order; the grid keys): each dimension is
+    the plan's column of its name."""
+    variants = [v for v in meta["variants"] if v in set(plan["variant"])]
+    grid_keys = [k for k in meta.get("grid") or _grid_keys(meta) if k in plan.columns]
+    reps = int(meta.get("replicates") or 1)
+    dims = ["draw", *grid_keys, *(["replicate"] if reps > 1 else []), "variant"]
+    levels: dict[str, list[Any]] = {
+        "draw": sorted(int(v) for v in plan["draw"].unique()),
+        "replicate": list(range(reps)),
+        "variant": variants,
+    }
+    for k in grid_keys:
+        given = meta["vary"][k].get("values", [])
+        levels[k] = [v for v in given if v in set(plan[k])] or sorted(set(plan[k]))
+    return dims, levels, grid_keys
+
+
+def _metric_attrs(meta: Mapping[str, Any], metrics: list[str]) -> dict[str, dict[str, Any]]:
+    """Each metric's attributes in the Dataset: ``units``, ``direction``, ``margin`` (a ranked
+    figure's), ``definition`` (a standard metric's)."""
+    from yak54sim.sim.metrics import metric_rows
+    from yak54sim.sweep.stats import roles
+
+    definitions = {row[0]: row[2] for row in metric_rows()}
+    role = {
+        r.name: r
+        for r in roles(metrics, meta.get("directions"), meta.get("units"), meta.get("margin"))
+    }
+    out = {}
+    for m in metrics:
+        attrs: dict[str, Any] = {"units": role[m].unit, "direction": role[m].direction}
+        if role[m].compared:
+            attrs["margin"] = role[m].margin
+        if m in definitions:
+            attrs["definition"] = definitions[m]
+        out[m] = attrs
+    return out
+
+
+def _dataset_attrs(meta: Mapping[str, Any], grid_keys: list[str]) -> dict[str, Any]:
+    """The Dataset's own attributes: the sweep, its sampler, seed, replicates, grid keys,
+    capture and success test."""
+    attrs: dict[str, Any] = {
+        "sweep": meta["name"],
+        "sampler": meta["sampler"],
+        "seed": int(meta["seed"]),
+        "replicates": int(meta.get("replicates") or 1),
+        "grid": ", ".join(grid_keys),
+    }
+    capture = meta.get("capture") or {}
+    for name in ("band_m", "hold_s"):
+        if name in capture:
+            attrs[f"capture_{name}"] = float(capture[name])
+    if meta.get("success"):
+        attrs["success"] = f"{meta['success']['figure']} {meta['success']['threshold']!r}"
+    return attrs
 
 
 def _grid_keys(meta: Mapping[str, Any]) -> list[str]:
