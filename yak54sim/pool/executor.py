@@ -208,90 +208,149 @@ def _local_map(
     stop: Callable[[], bool] | None = None,
 ) -> Iterator[RunOutcome]:
     import multiprocessing as mp
-    from multiprocessing.connection import wait
 
-    from yak54sim.pool.worker import hard_grace_s
-
-    ctx = mp.get_context("spawn")
-    pending = deque(jobs)
-    procs = [_Proc(ctx, timeout_s, modules) for _ in range(n_workers)]
-    hard = None if timeout_s is None else timeout_s + hard_grace_s(timeout_s)
-    deaths: dict[str, int] = {}
-    start_failures = 0
+    pool = _LocalPool(mp.get_context("spawn"), jobs, n_workers, timeout_s, modules, note)
     try:
-        while pending or any(p.job is not None for p in procs):
+        while pool.busy():
             if stop is not None and stop():
                 return  # the runs in flight are stopped below
-            for p in procs:
-                if p.ready and p.job is None and pending:
-                    p.send(pending.popleft())
-            now = time.perf_counter()
-            wait_s = 1.0 if stop is None else STOP_POLL_S
-            if hard is not None:
-                busy = [p.sent_at + hard - now for p in procs if p.job is not None]
-                if busy:
-                    wait_s = max(0.0, min(min(busy), wait_s))
-            objs = [p.conn for p in procs] + [p.proc.sentinel for p in procs]
-            ready = set(wait(objs, timeout=wait_s))
-            for i, p in enumerate(procs):
-                replace = False
-                if p.conn in ready:
-                    try:
-                        msg = p.conn.recv()
-                    except (EOFError, OSError):
-                        msg = None
-                        replace = True
-                    if msg == "ready":
-                        p.ready = True
-                        start_failures = 0
-                    elif isinstance(msg, RunOutcome):
-                        p.job = None
-                        yield msg
-                elif p.proc.sentinel in ready and not p.proc.is_alive():
-                    replace = True
-                if replace or not p.proc.is_alive():
-                    p.proc.join(1.0)
-                    if p.job is not None:  # died flying a job: not the run's outcome
-                        job, how = p.job, _how(p.proc)
-                        n = deaths[job.key] = deaths.get(job.key, 0) + 1
-                        if n < WORKER_ATTEMPTS:
-                            note(
-                                f"the worker process flying {job.key} died ({how}); flying it "
-                                f"again on a fresh worker (attempt {n + 1} of {WORKER_ATTEMPTS})"
-                            )
-                            pending.appendleft(job)
-                        else:
-                            yield worker_died(job.key, how, n, time.perf_counter() - p.sent_at)
-                    elif not p.ready:
-                        code = p.proc.exitcode
-                        start_failures += 1
-                        if code is None or code >= 0 or start_failures >= START_FAILURES:
-                            raise RuntimeError(
-                                f"a pool worker process failed to start ({_how(p.proc)})"
-                            )
-                        note(f"a worker process died while starting ({_how(p.proc)}); replaced")
-                    p.kill()
-                    procs[i] = _Proc(ctx, timeout_s, modules)
-                    continue
-                if (
-                    hard is not None
-                    and p.job is not None
-                    and time.perf_counter() - p.sent_at > hard
-                ):
-                    job, wall = p.job, time.perf_counter() - p.sent_at
-                    p.kill()
-                    procs[i] = _Proc(ctx, timeout_s, modules)
-                    yield RunOutcome(
-                        job.key,
-                        "timeout",
-                        f"wall-clock timeout {timeout_s:g} s (worker killed)",
-                        {},
-                        wall,
-                        None,
-                        None,
-                    )
+            pool.dispatch()
+            ready = pool.wait(1.0 if stop is None else STOP_POLL_S)
+            for i in range(len(pool.procs)):
+                yield from pool.serve(i, ready)
     finally:
-        for p in procs:
+        pool.close()
+
+
+class _LocalPool:
+    """The local worker processes of one :func:`_local_map` and the jobs still to fly, with
+    the steps of its loop: hand jobs to idle workers, wait for a message, a worker's end or the
+    next hard timeout, then serve each worker (its outcome, its death, its overrun)."""
+
+    def __init__(
+        self,
+        ctx: Any,
+        jobs: list[RunJob],
+        n_workers: int,
+        timeout_s: float | None,
+        modules: tuple[str, ...],
+        note: Callable[[str], None],
+    ) -> None:
+        from yak54sim.pool.worker import hard_grace_s
+
+        self.ctx = ctx
+        self.timeout_s = timeout_s
+        self.modules = modules
+        self.note = note
+        self.pending = deque(jobs)
+        self.procs = [self._new() for _ in range(n_workers)]
+        self.hard = None if timeout_s is None else timeout_s + hard_grace_s(timeout_s)
+        """Wall clock after which a worker still flying its job is killed (s)."""
+        self.deaths: dict[str, int] = {}
+        """Worker deaths so far while flying each job (by key)."""
+        self.start_failures = 0
+        """Consecutive workers killed by a signal before they were ready."""
+
+    def _new(self) -> _Proc:
+        return _Proc(self.ctx, self.timeout_s, self.modules)
+
+    def busy(self) -> bool:
+        """Jobs are left to fly or in flight."""
+        return bool(self.pending) or any(p.job is not None for p in self.procs)
+
+    def dispatch(self) -> None:
+        """A pending job to each ready, idle worker."""
+        for p in self.procs:
+            if p.ready and p.job is None and self.pending:
+                p.send(self.pending.popleft())
+
+    def wait(self, longest_s: float) -> set[Any]:
+        """The connections and process sentinels that are ready, waiting at most ``longest_s``
+        and no longer than the first hard timeout of a job in flight."""
+        from multiprocessing.connection import wait
+
+        wait_s = longest_s
+        if self.hard is not None:
+            now = time.perf_counter()
+            busy = [p.sent_at + self.hard - now for p in self.procs if p.job is not None]
+            if busy:
+                wait_s = max(0.0, min(min(busy), wait_s))
+        objs = [p.conn for p in self.procs] + [p.proc.sentinel for p in self.procs]
+        return set(wait(objs, timeout=wait_s))
+
+    def serve(self, i: int, ready: set[Any]) -> Iterator[RunOutcome]:
+        """Worker ``i``: its message (ready, or a job's outcome, yielded), then its replacement
+        when it died, else its kill when its job is past the hard timeout."""
+        p = self.procs[i]
+        replace = False
+        if p.conn in ready:
+            try:
+                msg = p.conn.recv()
+            except (EOFError, OSError):
+                msg = None
+                replace = True
+            if msg == "ready":
+                p.ready = True
+                self.start_failures = 0
+            elif isinstance(msg, RunOutcome):
+                p.job = None
+                yield msg
+        elif p.proc.sentinel in ready and not p.proc.is_alive():
+            replace = True
+        if replace or not p.proc.is_alive():
+            yield from self._replace_dead(i)
+        elif self.hard is not None and p.job is not None:
+            if time.perf_counter() - p.sent_at > self.hard:
+                yield self._kill_overdue(i)
+
+    def _replace_dead(self, i: int) -> Iterator[RunOutcome]:
+        """Worker ``i`` died: its job flown again (or, after :data:`WORKER_ATTEMPTS` deaths,
+        yielded ``worker-died``), or a worker that died starting counted (RuntimeError after
+        :data:`START_FAILURES`, or at once when it was not killed by a signal); a fresh worker
+        in its place."""
+        p = self.procs[i]
+        p.proc.join(1.0)
+        if p.job is not None:  # died flying a job: not the run's outcome
+            job, how = p.job, _how(p.proc)
+            n = self.deaths[job.key] = self.deaths.get(job.key, 0) + 1
+            if n < WORKER_ATTEMPTS:
+                self.note(
+                    f"the worker process flying {job.key} died ({how}); flying it "
+                    f"again on a fresh worker (attempt {n + 1} of {WORKER_ATTEMPTS})"
+                )
+                self.pending.appendleft(job)
+            else:
+                yield worker_died(job.key, how, n, time.perf_counter() - p.sent_at)
+        elif not p.ready:
+            code = p.proc.exitcode
+            self.start_failures += 1
+            if code is None or code >= 0 or self.start_failures >= START_FAILURES:
+                raise RuntimeError(f"a pool worker process failed to start ({_how(p.proc)})")
+            self.note(f"a worker process died while starting ({_how(p.proc)}); replaced")
+        p.kill()
+        self.procs[i] = self._new()
+
+    def _kill_overdue(self, i: int) -> RunOutcome:
+        """Worker ``i``'s job passed the hard timeout: the worker killed and replaced, the job's
+        outcome ``timeout``."""
+        p = self.procs[i]
+        job, wall = p.job, time.perf_counter() - p.sent_at
+        assert job is not None
+        p.kill()
+        self.procs[i] = self._new()
+        return RunOutcome(
+            job.key,
+            "timeout",
+            f"wall-clock timeout {self.timeout_s:g} s (worker killed)",
+            {},
+            wall,
+            None,
+            None,
+        )
+
+    def close(self) -> None:
+        """Stop every worker: killed when it is flying a job, told to stop when it is idle."""
+        for p in self.procs:
             if p.job is not None:
                 p.kill()
             else:
