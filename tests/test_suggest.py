@@ -15,7 +15,7 @@ from yak54sim.sim.scenario import load_scenario
 
 @pytest.fixture(scope="module")
 def rascal_figures():
-    return sg._airframe_figures("rascal")[1]
+    return sg._airframe_figures("rascal")
 
 
 def test_rascal_report(rascal_figures):

@@ -170,8 +170,7 @@ def _airframe_figures(aircraft: str, physics_hz: int = 200) -> Any:
     from yak54sim.sim.aircraft import resolve
     from yak54sim.sim.plant import Plant
 
-    airframe = resolve(aircraft)
-    return airframe, plant_findings(Plant(physics_hz=physics_hz, airframe=airframe), aircraft)
+    return plant_findings(Plant(physics_hz=physics_hz, airframe=resolve(aircraft)), aircraft)
 
 
 def sta_options(figures: Any, c_s: float) -> dict[str, float]:
@@ -196,9 +195,10 @@ def sta_options(figures: Any, c_s: float) -> dict[str, float]:
 
 def _suggest_sta(figures: Any, margin: float) -> tuple[dict[str, Any], dict[str, Any]]:
     from autopilot import design as ap
+    from autopilot.roll import STAAutopilot
 
     base = {"delta_a_max_rad": figures.aileron_limit_rad}
-    opts = sta_options(figures, 10.0)
+    opts = sta_options(figures, STAAutopilot.Params().c_s)  # the C_s the gains are flown with
     rep = ap.check("sta", {**base, **opts})
     g_lo, g_hi = _range(rep, "gamma")
     gamma = min(0.35, 0.5 * (g_lo + g_hi))
@@ -329,7 +329,7 @@ def suggest(
     from guidance import design as gd
 
     if figures is None:
-        _, figures = _airframe_figures(aircraft)
+        figures = _airframe_figures(aircraft)
     taus = {r.law: r.tau_s for r in figures.roll_loop}
     sta_gains, sta_opts = _suggest_sta(figures, margin)
     roll_law = ROLL_FOR_LAW.get(law, "sta")
