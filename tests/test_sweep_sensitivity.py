@@ -55,7 +55,7 @@ PRINTED_ST = {"x1": 0.5576, "x2": 0.4424, "x3": 0.2437}
 def test_the_sobol_estimate_converges_to_the_printed_ishigami_indices():
     """The code (the saltelli design of ``samplers.uniforms`` through
     ``sensitivity.saltelli_indices``) at N = 8192 against the printed indices: measured
-    errors at most 3e-4 (1.5e-2 at N = 1024, the test below); and the analytic expressions
+    errors at most 3.3e-4 (1.5e-2 at N = 1024, the test below); and the analytic expressions
     above, which the other tests use, give the printed values."""
     n_base = 8192
     u = samplers.uniforms("saltelli", 3, KEYS, n_base)

@@ -25,7 +25,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from yak54sim.arguments import number, output_path, subcommand_parser, workers_count
 from yak54sim.exit_codes import BAD_INPUT, FAILED, INTERRUPTED_SIGINT, OK, OUTPUT_ERROR
@@ -168,8 +168,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim sweep") -> int
 class _Flight:
     """What one sweep flies with, handed from step to step of :func:`run_sweep`."""
 
-    sweep: Any
-    plan: Any
+    sweep: LoadedSweep
+    plan: pd.DataFrame
     out: Path
     workers: int | None
     dask_address: str | None
