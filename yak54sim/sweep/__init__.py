@@ -22,9 +22,13 @@ Modules, lowest first:
   test, the Hodges-Lehmann shift and its exact interval, margins, Tarone's family;
 * :mod:`~yak54sim.sweep.power`: what a design's draws allow (said before flying and in the
   report);
-* :mod:`~yak54sim.sweep.stats`, :mod:`~yak54sim.sweep.figures`, :mod:`~yak54sim.sweep.report`:
-  statistics, plots and the report;
-* :mod:`~yak54sim.sweep.cli`: ``yak54sim sweep``, ``sweep-report`` and ``sweep-rerun``;
+* :mod:`~yak54sim.sweep.stats`, :mod:`~yak54sim.sweep.sensitivity`,
+  :mod:`~yak54sim.sweep.findings`, :mod:`~yak54sim.sweep.figures`,
+  :mod:`~yak54sim.sweep.report`: statistics, sensitivity indices, the findings record, plots
+  and the report;
+* :mod:`~yak54sim.sweep.runner`: the folder checked, the rows flown and recorded, the kept logs;
+* :mod:`~yak54sim.sweep.cli`, :mod:`~yak54sim.sweep.report_cli`, :mod:`~yak54sim.sweep.rerun`:
+  ``yak54sim sweep``, ``sweep-report`` and ``sweep-rerun``;
 * :mod:`~yak54sim.sweep.api`: the same flow from Python.
 """
 
