@@ -151,6 +151,8 @@ def test_the_example_captures(tmp_path):
         ("kp_h_radpm: 0.0483", "kp_h_radpm: 50", "holds.altitude.kp_h_radpm = 50: must be"),
         ("ki_per_m: 0.289", "ki_pr_m: 0.289", "holds.airspeed.ki_pr_m: unknown parameter"),
         ("  altitude: {kp_h", "  altitud: {kp_h", "holds.altitud: unknown key"),
+        ("sensors:\n", "plant: {cy0: 0.5}\nsensors:\n", "plant.cy0 = 0.5: must be"),
+        ("sensors:\n", "plant: {mass_scale: 1.2}\nsensors:\n", "plant.mass_scale: not an"),
     ],
 )
 def test_bad_sidecar_names_file_and_key(tmp_path, old, new, words):
@@ -334,3 +336,80 @@ def test_envelope_warnings_follow_the_airframe(monkeypatch):
     rascal = ac.envelope_warnings(None, resolve("rascal"))
     # 25.5 deg/s is within the rascal's g tan(45 deg) / 13 m/s = 43 deg/s: only the speed stays
     assert len(rascal) == 1 and "rascal model's trim range 13-28" in rascal[0]
+
+
+# ---- each airframe's own plant values (issue 26: the YAK-54's calibration stays its own) ----
+
+
+def test_yak54_files_and_sidecar_are_the_plant_records():
+    """The YAK-54's own plant is what its files hold (AIRCRAFT_MODEL, the values the plant
+    reads off the loaded model in test_plant_params) and its defaults are its sidecar's
+    calibrated plant, the PlantParams defaults: a YAK-54 scenario flies as before."""
+    from yak54sim.sim.plant_params import AIRCRAFT_MODEL, PlantParams
+
+    af = resolve("yak54")
+    assert af.own_plant() == AIRCRAFT_MODEL
+    assert af.default_plant() == PlantParams()
+    assert dict(af.plant_defaults_si) == {"cy0": -0.008, "servo_resolution_rad": 0.1 * DEG}
+
+
+def test_another_airframe_starts_from_its_own_plant_not_the_yak54s():
+    """A scenario that names the rascal (directly, or by perturbing a YAK-54 scenario's
+    resolved values as a sweep's ``compare: {plant.aircraft: ...}`` does) flies the rascal's
+    own side force, servo delay and dead zone, without the YAK-54's calibrated Cy0 or command
+    step; a value the scenario gives is flown as given."""
+    from yak54sim.sim.scenario import perturb
+
+    own = resolve("rascal").own_plant()
+    assert (own.cy0, own.servo_delay_s, own.servo_resolution_rad) == (0.0, 0.02, 0.0)
+    loiter = load_scenario(ROOT / "scenarios" / "loiter.yaml")
+    assert loiter.plant_params().cy0 == -0.008
+    moved = perturb(
+        loiter,
+        {
+            "plant.aircraft": "rascal",
+            "initial.airspeed_mps": 20.0,
+            "autopilot.airspeed_ref_mps": 20.0,
+        },
+    )
+    for sc in (load_scenario(CAPTURE), moved):
+        p = sc.plant_params()
+        assert (p.aircraft, p.cy0, p.servo_delay_s) == ("rascal", 0.0, 0.02)
+        assert (p.servo_resolution_rad, p.servo_dead_zone_rad) == (0.0, 0.1 * DEG)
+        assert "cy0" not in sc.to_dict()["plant"]  # null: the airframe's, also after a perturb
+    given = perturb(load_scenario(CAPTURE), {"plant.cy0": -0.008})
+    assert given.plant_params().cy0 == -0.008
+    back = perturb(
+        moved,
+        {
+            "plant.aircraft": "yak54",
+            "initial.airspeed_mps": loiter.initial.airspeed_mps,
+            "autopilot.airspeed_ref_mps": loiter.autopilot.airspeed_ref_mps,
+        },
+    )
+    assert back.plant_params() == loiter.plant_params()
+
+
+def test_a_value_equal_to_the_yak54_file_is_still_written_into_another_model():
+    """The plant writes the fields that differ from the flown model's own values: Cy0 =
+    -0.013 (the YAK-54 file's value) reaches the rascal's model (it was compared with the
+    YAK-54's files and left out)."""
+    import dataclasses
+
+    af = resolve("rascal")
+    p = Plant(params=dataclasses.replace(af.default_plant(), cy0=-0.013), airframe=af)
+    assert p.fdm["aero/cy0-offset"] == pytest.approx(-0.013, abs=1e-12)
+    assert Plant(airframe=af).fdm["aero/cy0-offset"] == 0.0
+
+
+def test_a_sidecar_plant_section_sets_its_scenarios_defaults(tmp_path):
+    folder = _copy(tmp_path)
+    _edit(
+        folder / "airframe.yaml",
+        "sensors:\n",
+        "plant: {cy0: 0.004, servo_delay_s: 0.03}\nsensors:\n",
+    )
+    sc = load_scenario(CAPTURE, [f"plant.aircraft={folder}"])
+    p = sc.plant_params()
+    assert (p.cy0, p.servo_delay_s, p.servo_resolution_rad) == (0.004, 0.03, 0.0)
+    assert resolve(str(folder)).own_plant().cy0 == 0.0  # the model file still holds 0

@@ -35,6 +35,13 @@ holds:
   # section 1); every other field keeps the airframe-neutral default of autopilot/longitudinal.py
   altitude: {kp_h_radpm: 0.03, kd_h_radspm: 0.03}
   airspeed: {kp_per_mps: 0.4, ki_per_m: 0.15}
+plant:
+  # the defaults of a scenario's plant.* keys on this airframe: the plant calibrated on the
+  # thesis's Chapter 3 flights (issue 23; docs/calibration.md): the side-force offset fitted at
+  # the CG (yak54.xml holds section 4.4's -0.013) and the flight computer's command step (a 1 us
+  # PWM step on Table A.2's 0.1 deg/us); every key not given is the model's own value
+  cy0: -0.008
+  servo_resolution_deg: 0.1
 sensors:
   ahrs_position_m: [0, 0, 0]
   gps_antenna_m: [0, 0, 0]

@@ -37,7 +37,16 @@ def experiment_of(path: Path | str) -> Experiment | None:
 
 def _value(scenario: Any, key: str) -> Any:
     """The scenario's value of a dotted key at the boundary (``plant.cy0``,
-    ``sensors.ahrs.gm_attitude_std_deg``)."""
+    ``sensors.ahrs.gm_attitude_std_deg``); a ``plant.*`` key as flown (a ``null`` airframe key
+    is the airframe's value, :meth:`Scenario.plant_params`)."""
+    head, _, rest = key.partition(".")
+    if head == "plant":
+        from yak54sim.core.params import boundary_values
+
+        values = boundary_values(scenario.plant_params())
+        if rest not in values:
+            raise AttributeError(key)
+        return values[rest]
     node: Any = scenario
     for part in key.split("."):
         node = getattr(node, part)

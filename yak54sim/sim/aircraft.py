@@ -17,7 +17,12 @@ A model is a folder holding ``<model>.xml`` (with its ``engine/`` and ``systems/
 * ``holds``: the gains of the altitude and airspeed holds (and yaw damper) tuned for this model,
   the same keys as a scenario's ``autopilot.altitude|airspeed|yaw_damper`` (absent: the
   airframe-neutral defaults of ``autopilot/longitudinal.py``);
-* ``sensors``: where the sensors sit (only at the CG is modelled: another mounting is refused).
+* ``sensors``: where the sensors sit (only at the CG is modelled: another mounting is refused);
+* ``plant``: the defaults of a scenario's ``plant.*`` keys on this airframe, in the scenario's
+  keys and units (the YAK-54's: the plant calibrated on the thesis's flights, issue 23). A key
+  the sidecar leaves out defaults to the model's own value (:meth:`Airframe.own_plant`: its
+  XML's ``aero/cy0-offset``, its servo's delay and dead zone, every factor 1, no command
+  resolution or play), so a calibration of one airframe never reaches another.
 
 :func:`resolve` turns a ``plant.aircraft`` value into an :class:`Airframe`: ``yak54`` (the
 default) or another name of the packaged ``aircraft/`` folder, ``jsbsim:NAME`` (a model shipped
@@ -30,13 +35,17 @@ Every error is :class:`AirframeError`, one line naming the file and the key. No 
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from yak54sim.core.constants import RAD_PER_DEG
+from yak54sim.core.params import boundary_key
+from yak54sim.sim.plant_params import AIRFRAME_FIELDS, SCALE_FIELDS, PlantParams
 
 DEG = RAD_PER_DEG
 SIDECAR = "airframe.yaml"
@@ -46,7 +55,7 @@ DEFAULT = "yak54"
 CHANNELS = ("aileron", "elevator", "rudder", "throttle")
 _CHANNEL_KEYS = ("command", "position", "servo_in", "servo_out")
 _TOP_KEYS = ("name", "description", "model", "channels", "rpm", "zero_at_start", "servo", "trim")
-_TOP_KEYS += ("limits", "sensors", "source", "holds")
+_TOP_KEYS += ("limits", "sensors", "source", "holds", "plant")
 HOLD_KEYS = ("altitude", "airspeed", "yaw_damper")
 """The holds whose gains a sidecar's ``holds`` may set (a scenario's ``autopilot.<key>``)."""
 _SERVO_KEYS = ("in_model", "dead_zone_deg", "travel_deg", "throttle_span_deg", "add")
@@ -114,6 +123,36 @@ class Airframe:
     the hold's Params (:meth:`hold_gains`)."""
     description: str = ""
     source: str = ""
+    own_cy0: float = 0.0
+    """The side-force offset the model's XML holds (its ``aero/cy0-offset`` property's value; 0
+    when the model has none)."""
+    own_servo_delay_s: float = 0.0
+    """The servo transport delay the model's files hold (the first ``<delay>`` of a systems file
+    with a second-order servo filter, or the added servo's ``delay_s``; 0: none)."""
+    plant_defaults_si: tuple[tuple[str, Any], ...] = ()
+    """The sidecar's ``plant``: ((PlantParams field, SI value), ...), checked against
+    PlantParams (:meth:`default_plant`)."""
+
+    def own_plant(self) -> PlantParams:
+        """The plant-uncertainty record of the model's files as they are (for the YAK-54:
+        :data:`yak54sim.sim.plant_params.AIRCRAFT_MODEL`): what the plant compares a scenario's
+        ``plant.*`` values with, writing only those that differ."""
+        return PlantParams(
+            cy0=self.own_cy0,
+            side_force_model="cg",
+            fin_trim="rudder",
+            **{f: 1.0 for f in SCALE_FIELDS},
+            servo_delay_s=self.own_servo_delay_s,
+            servo_dead_zone_rad=self.dead_zone_rad,
+            servo_resolution_rad=0.0,
+            servo_backlash_rad=0.0,
+        )
+
+    def default_plant(self) -> PlantParams:
+        """The ``plant.*`` values a scenario flying this airframe starts from: the sidecar's
+        ``plant`` over :meth:`own_plant` (for the YAK-54 the dataclass defaults of PlantParams,
+        the calibrated plant; tests/test_airframe.py)."""
+        return dataclasses.replace(self.own_plant(), **dict(self.plant_defaults_si))
 
     @property
     def is_default(self) -> bool:
@@ -340,6 +379,54 @@ def _holds(path: Path, data: Any) -> tuple[tuple[str, tuple[tuple[str, float], .
     return tuple(out)
 
 
+def _plant(path: Path, data: Any) -> tuple[tuple[str, Any], ...]:
+    """The sidecar's ``plant``: the airframe's values of the scenario keys of
+    :data:`~yak54sim.sim.plant_params.AIRFRAME_FIELDS`, checked by the one parameter pipeline
+    (core/params.py) against PlantParams, as a scenario's ``plant:`` is."""
+    from yak54sim.core.params import ParamError, apply_overrides, field_name
+
+    if not isinstance(data, dict):
+        raise AirframeError(f"{_where(path, 'plant')}: must be a mapping of plant.* keys")
+    for k in data:
+        if k not in _PLANT_KEYS:
+            raise AirframeError(
+                f"{_where(path, 'plant.' + str(k))}: not an airframe's value; allowed: "
+                f"{', '.join(_PLANT_KEYS)} (the other plant.* keys are the scenario's)"
+            )
+    try:
+        params = apply_overrides(PlantParams(), data, "plant")
+    except ParamError as exc:
+        raise AirframeError(f"{_where(path, 'plant')}.{exc.detail}") from None
+    names = [field_name(PlantParams, k) for k in data]
+    return tuple((n, getattr(params, n)) for n in names if n is not None)
+
+
+_PLANT_KEYS = tuple(boundary_key(n) for n in AIRFRAME_FIELDS)
+"""The keys a sidecar's ``plant`` may give (``cy0``, ``servo_delay_s``, ...)."""
+_CY0_PROPERTY = re.compile(r"<property\s+value=\"([^\"]+)\"\s*>\s*aero/cy0-offset\s*</property>")
+_SERVO_DELAY = re.compile(r"<delay[^>]*>\s*([-+0-9.eE]+)\s*</delay>")
+
+
+def _own_values(root: Path, model: str, added: AddedServo | None) -> tuple[float, float]:
+    """(Cy0, servo delay s) as the model's files hold them (:attr:`Airframe.own_cy0`,
+    :attr:`Airframe.own_servo_delay_s`); a file that is missing or unreadable here is left to
+    the folder check and JSBSim to report."""
+    folder = root / model
+    try:
+        text = (folder / f"{model}.xml").read_text(encoding="utf-8")
+    except OSError:
+        text = ""
+    m = _CY0_PROPERTY.search(text)
+    cy0 = float(m[1]) if m else 0.0
+    if added is not None:
+        return cy0, added.delay_s
+    for sysfile in sorted((folder / "systems").glob("*.xml")):
+        body = sysfile.read_text(encoding="utf-8", errors="replace")
+        if "<second_order_filter" in body and (d := _SERVO_DELAY.search(body)):
+            return cy0, float(d[1])
+    return cy0, 0.0
+
+
 def _sensors(path: Path, data: Any) -> None:
     data = _mapping(path, "sensors", data, _SENSOR_KEYS)
     for key in _SENSOR_KEYS:
@@ -379,6 +466,8 @@ def read_sidecar(path: Path, root: Path, model: str) -> Airframe:
     bank, ail = _limits(path, _required(path, data, "limits"), travel)
     _sensors(path, data.get("sensors", {}))
     holds = _holds(path, data.get("holds", {}))
+    plant = _plant(path, data.get("plant", {}))
+    own_cy0, own_delay = _own_values(root, model, added)
     zero = data.get("zero_at_start", [])
     if not isinstance(zero, list):
         raise AirframeError(f"{_where(path, 'zero_at_start')}: must be a list of properties")
@@ -407,6 +496,9 @@ def read_sidecar(path: Path, root: Path, model: str) -> Airframe:
         hold_gains_si=holds,
         description=str(data.get("description", "")),
         source=str(data.get("source", "")),
+        own_cy0=own_cy0,
+        own_servo_delay_s=own_delay,
+        plant_defaults_si=plant,
     )
 
 

@@ -39,7 +39,7 @@ def trim_failure_message(scenario: Any, plant: Any, ic: Any, exc: Exception) -> 
     from yak54sim.core.constants import G0_MPS2
     from yak54sim.sim.plant import isa_density
 
-    changed = scenario.plant_params().changed()
+    changed = scenario.plant_params().changed(scenario.airframe().own_plant())
     keys = ", ".join(
         f"plant.{k} = {v:g}" if isinstance(v, float) else f"plant.{k} = {v}"
         for k, v in changed.items()

@@ -224,7 +224,7 @@ def write_model_copy(
                 text, rf"(<{axis} unit=\"KG\*M2\">\s*){num}(\s*</{axis}>)", factor, axis
             )
     f.write_text(text, encoding="utf-8")
-    nominal = AIRCRAFT_MODEL
+    nominal = airframe.own_plant() if airframe is not None else AIRCRAFT_MODEL
     for sysfile in (out / model / "systems").glob("*.xml"):
         text = sysfile.read_text(encoding="utf-8")
         if "<second_order_filter" not in text:
@@ -433,10 +433,11 @@ class Plant:
         """Load ``model`` from ``aircraft_root`` (default: the packaged ``aircraft/``).
 
         ``params`` (:class:`yak54sim.sim.plant_params.PlantParams`) are the plant-uncertainty
-        factors
-        (see :meth:`_apply_params`); ``None`` or the nominal record flies the model unchanged,
-        bit for bit. ``cy0`` overrides the side-force offset (``aero/cy0-offset``, thesis
-        section 4.4: -0.013) on top of ``params``; ``None`` keeps it. ``airframe`` (a
+        factors (see :meth:`_apply_params`); ``None`` takes the airframe's defaults
+        (``Airframe.default_plant``: for the YAK-54 the calibrated plant), and the airframe's
+        ``own_plant()`` record flies the model's files unchanged, bit for bit. ``cy0``
+        overrides the side-force offset (``aero/cy0-offset``, thesis section 4.4: -0.013) on
+        top of ``params``; ``None`` keeps it. ``airframe`` (a
         :class:`yak54sim.sim.aircraft.Airframe`, ``plant.aircraft``) gives the model's folder
         and its sidecar; without it the sidecar ``airframe.yaml`` beside ``model`` is read.
         """
@@ -452,9 +453,12 @@ class Plant:
         self._model_file = self._checked_model_file()
         self._take_airframe(airframe)
         self._cy0 = cy0
-        self.params = params if params is not None else PlantParams()
+        self.params = params if params is not None else self.airframe.default_plant()
+        self.own_params = self.airframe.own_plant()
+        """The plant-uncertainty record of the model's files as they are: only the fields of
+        :attr:`params` that differ from it are written into the model."""
         self._load_root = self._model_files_root()
-        if "servo_dead_zone_rad" in self.params.changed():
+        if "servo_dead_zone_rad" in self.params.changed(self.own_params):
             self.servo_dead_zone_rad = self.params.servo_dead_zone_rad
         self._shaper: ServoCommandShaper | None = None
         if self.params.servo_resolution_rad > 0.0 or self.params.servo_backlash_rad > 0.0:
@@ -514,7 +518,7 @@ class Plant:
         load-time fields of ``params`` and the sidecar's added servo written into it (kept
         in ``self._copy`` for the plant's lifetime)."""
         self._copy: tempfile.TemporaryDirectory[str] | None = None
-        changed = _LOAD_TIME_FIELDS & set(self.params.changed())
+        changed = _LOAD_TIME_FIELDS & set(self.params.changed(self.own_params))
         if not changed and self.airframe.added_servo is None:
             return self.aircraft_root
         self._copy = tempfile.TemporaryDirectory(prefix="yak54sim-model-")
@@ -585,7 +589,7 @@ class Plant:
         constants once at load: ``mass_scale`` (empty weight and fuel), ``ixx/iyy/izz_scale``,
         ``servo_delay_s`` and ``servo_bandwidth_scale`` (natural frequency of (A.1): c3 = c6 =
         729 k^2, c5 = 48 k) are written into a copy of the model (:func:`write_model_copy`)."""
-        changed = self.params.changed()
+        changed = self.params.changed(self.own_params)
         for name, prop in _RUNTIME_PROPERTIES.items():
             if name in changed:
                 self._node(prop).set_double_value(float(changed[name]))

@@ -1,11 +1,13 @@
 """Plant uncertainty: the ``plant:`` scenario section as an SI parameter record.
 
-Every field defaults to the plant of the reproduction (issue 23): the model of
-``aircraft/yak54/`` with the side force and the command resolution calibrated on the thesis's
-Chapter 3 flights (``yak54sim calibrate``, docs/calibration.md), Cy0 = -0.008 at the CG and a
-0.1 deg command step; the aircraft file's own values are :data:`AIRCRAFT_MODEL` (Cy0 = -0.013,
+Every field defaults to the plant of the reproduction (issue 23), on the default airframe: the
+model of ``aircraft/yak54/`` with the side force and the command resolution calibrated on the
+thesis's Chapter 3 flights (``yak54sim calibrate``, docs/calibration.md), Cy0 = -0.008 at the CG
+and a 0.1 deg command step; the aircraft file's own values are :data:`AIRCRAFT_MODEL` (Cy0 = -0.013,
 section 4.4), and ``yak54sim.reproduce.budget.NOMINAL`` lists the keys that fly the nominal model
-of before issue 23. Each field names the one quantity it changes:
+of before issue 23. A scenario flying another airframe starts from that airframe's defaults
+instead (``Airframe.default_plant``: its sidecar's ``plant:`` over its model's own values), so
+the YAK-54's calibration does not reach it. Each field names the one quantity it changes:
 
 * ``cy0``: the side-force offset Cy0 of section 4.4 (the model's ``aero/cy0-offset``);
 * ``side_force_model``: where that force acts: ``cg`` (a pure force at the CG, trimmed at zero
@@ -60,8 +62,9 @@ class PlantParams:
     cy0: float = param(
         -0.008,
         "-",
-        "side-force offset Cy0 (-0.008: fitted on Chapter 3's flights, docs/calibration.md, "
-        "issue 23; section 4.4's -0.013 is the aircraft file's; 0: a symmetric airframe). The "
+        "side-force offset Cy0 (the YAK-54's -0.008: fitted on Chapter 3's flights, "
+        "docs/calibration.md, issue 23; section 4.4's -0.013 is its aircraft file's; 0: a "
+        "symmetric airframe, the rascal's). The "
         "trim banks to balance "
         "it, sin(phi) = -Cy0 qbar S / W, up to 30 deg: this range trims at every initial "
         "airspeed (22-45 m/s) and altitude at the nominal mass (up to 0.098 at 33 m/s, 650 m; "
@@ -136,14 +139,25 @@ class PlantParams:
     def __post_init__(self) -> None:
         validate(self, "plant")
 
-    def changed(self) -> dict[str, float]:
-        """The fields that differ from the aircraft file's own values (:data:`AIRCRAFT_MODEL`),
-        by name: what the plant writes into the loaded model or a copy of its files."""
+    def changed(self, own: PlantParams | None = None) -> dict[str, float]:
+        """The fields that differ from the model files' own values ``own`` (the flown airframe's
+        ``Airframe.own_plant()``; default :data:`AIRCRAFT_MODEL`, the YAK-54's), by name: what
+        the plant writes into the loaded model or a copy of its files. ``aircraft`` is which
+        model is flown, never a deviation of it."""
+        own = AIRCRAFT_MODEL if own is None else own
         return {
             f.name: getattr(self, f.name)
             for f in fields(self)
-            if getattr(self, f.name) != getattr(AIRCRAFT_MODEL, f.name)
+            if f.name != "aircraft" and getattr(self, f.name) != getattr(own, f.name)
         }
+
+
+AIRFRAME_FIELDS = ("cy0", "servo_delay_s", "servo_dead_zone_rad", "servo_resolution_rad")
+"""The fields whose value belongs to an airframe: a scenario's ``plant.*`` key of each defaults
+to ``null``, the flown airframe's value (``Airframe.default_plant``: its sidecar's ``plant:``,
+else its model's own); the dataclass defaults above are the YAK-54's."""
+SCALE_FIELDS = tuple(f.name for f in fields(PlantParams) if f.name.endswith("_scale"))
+"""The factor fields (1.0: the model's own value)."""
 
 
 AIRCRAFT_MODEL = PlantParams(

@@ -78,6 +78,9 @@ class ParamsSection(Section):
     """The Params dataclass the section holds (SI)."""
     WHAT: ClassVar[str]
     """How the dataclass's errors name it (``AHRS``, ``plant`` ...)."""
+    NULLABLE: ClassVar[frozenset[str]] = frozenset()
+    """Keys whose default is ``null``: the value of the record :meth:`to_params` starts from
+    (the plant's: the flown airframe's, ``Airframe.default_plant``)."""
 
     @_model_validator(mode="before")
     @classmethod
@@ -85,7 +88,13 @@ class ParamsSection(Section):
         """Check the given keys through yak54sim.core.params; store floats as floats."""
         if not isinstance(data, Mapping):
             return data
-        given = {k: v for k, v in data.items() if isinstance(k, str) and k in cls.model_fields}
+        given = {
+            k: v
+            for k, v in data.items()
+            if isinstance(k, str)
+            and k in cls.model_fields
+            and not (v is None and k in cls.NULLABLE)
+        }
         try:
             apply_overrides(cls.PARAMS(), given, cls.WHAT)
         except ParamError as exc:
@@ -97,24 +106,40 @@ class ParamsSection(Section):
                 out[key] = float(value)
         return out
 
-    def to_params(self) -> Any:
-        """The SI Params record (``*_deg`` keys converted to the ``*_rad`` fields)."""
-        return apply_overrides(self.PARAMS(), self.model_dump(), self.WHAT)
+    def to_params(self, base: Any = None) -> Any:
+        """The SI Params record (``*_deg`` keys converted to the ``*_rad`` fields): ``base``
+        (default: the dataclass's defaults) with every key given, a ``null`` of a
+        :attr:`NULLABLE` key keeping ``base``'s value."""
+        values = {
+            k: v for k, v in self.model_dump().items() if not (v is None and k in self.NULLABLE)
+        }
+        return apply_overrides(self.PARAMS() if base is None else base, values, self.WHAT)
 
 
-def params_section(params_cls: type, what: str, doc: str) -> type[ParamsSection]:
+def params_section(
+    params_cls: type, what: str, doc: str, nullable: Mapping[str, str] | None = None
+) -> type[ParamsSection]:
     """A schema section generated from the Params dataclass ``params_cls`` (boundary units):
-    key, default, unit, range and description of every field from its metadata."""
+    key, default, unit, range and description of every field from its metadata. The fields
+    named in ``nullable`` (field name -> what ``null`` means, appended to the description)
+    default to ``null``, resolved by the caller's ``to_params(base)``."""
+    nullable = dict(nullable or {})
     defaults = boundary_values(params_cls())
+    names = {s.name: s.key for s in field_specs(params_cls)}
+    null_keys = frozenset(names[n] for n in nullable)
     fields: dict[str, Any] = {}
     for row in describe(params_cls):
+        null = nullable.get(row.name)
         fields[row.key] = (
             Any,
             spec_field(
-                defaults[row.key],
+                None if null is not None else defaults[row.key],
                 row.unit,
-                row.description,
-                json_schema_extra={"type": row.type, "range": row.range},
+                row.description if null is None else f"{row.description}; null: {null}",
+                json_schema_extra={
+                    "type": row.type if null is None else f"{row.type} (optional)",
+                    "range": row.range,
+                },
             ),
         )
     model = create_model(  # type: ignore[call-overload]
@@ -125,4 +150,5 @@ def params_section(params_cls: type, what: str, doc: str) -> type[ParamsSection]
     )
     model.PARAMS = params_cls
     model.WHAT = what
+    model.NULLABLE = null_keys
     return model

@@ -4,7 +4,7 @@ come from the dataclasses' field metadata; values are checked by ``yak54sim.core
 
 from __future__ import annotations
 
-from yak54sim.sim.plant_params import PlantParams
+from yak54sim.sim.plant_params import AIRFRAME_FIELDS, PlantParams
 from yak54sim.sim.scenario.fields import Bool, Section, params_section, spec_field
 from yak54sim.sim.sensors import AhrsParams, AirspeedParams, BaroParams, GpsParams, SensorParams
 
@@ -16,6 +16,11 @@ PlantSpec = params_section(
     PlantParams,
     "plant",
     "Plant uncertainty: deviations of the flown airframe from the nominal JSBSim model.",
+    {
+        name: "the flown airframe's (its sidecar's plant, else its model's own value; the "
+        "YAK-54's: the calibrated plant, docs/airframes.md)"
+        for name in AIRFRAME_FIELDS
+    },
 )
 
 

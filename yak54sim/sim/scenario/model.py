@@ -341,8 +341,11 @@ class Scenario(Section):
         return altitude, airspeed
 
     def plant_params(self) -> PlantParams:
-        """The plant-uncertainty record (sim/plant_params.py) the plant is built with."""
-        return self.plant.to_params()
+        """The plant-uncertainty record (sim/plant_params.py) the plant is built with: the
+        airframe's defaults (``Airframe.default_plant``) with the keys the scenario gives; a
+        ``null`` of an airframe key (``cy0``, ``servo_delay_s``, ``servo_dead_zone_deg``,
+        ``servo_resolution_deg``) keeps the airframe's value."""
+        return self.plant.to_params(self.airframe().default_plant())
 
     def airframe(self) -> Any:
         """The :class:`yak54sim.sim.aircraft.Airframe` of ``plant.aircraft`` (its sidecar)."""
