@@ -134,6 +134,10 @@ def test_the_example_captures(tmp_path):
     s = json.loads((tmp_path / "r" / "summary.json").read_text())
     metrics = s.get("metrics", s)
     assert math.isfinite(metrics["capture_time_s"]) and metrics["capture_time_s"] < 40.0
+    # the plant as flown: the rascal's own side force and servo, not the YAK-54's calibration
+    assert s["plant"]["aircraft"] == "rascal"
+    assert (s["plant"]["cy0"], s["plant"]["servo_resolution_deg"]) == (0.0, 0.0)
+    assert s["plant"]["servo_delay_s"] == 0.02
 
 
 # ---- bad input: one line naming the file and the key, exit 2 --------------------------------

@@ -44,6 +44,12 @@ SUMMARY_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("notes", "-", "sentences saying what happened where a metric is null"),
     ("warnings", "-", "warnings about the scenario (e.g. a turn that needs more than phi_max)"),
     ("trim", "SI", "the initial trim: airspeed, alpha, theta, surface commands, throttle, rpm"),
+    (
+        "plant",
+        "-",
+        "the plant as flown: every `plant.*` key in the scenario's units, the airframe keys the "
+        "scenario leaves `null` (`cy0`, `servo_*`) as the airframe's values (docs/airframes.md)",
+    ),
     ("simulated_s", "s", "simulated time in the log"),
     ("wall_s", "s", "wall-clock time of the flight (not of the writing)"),
     ("real_time_factor", "-", "simulated_s / wall_s"),
@@ -345,6 +351,7 @@ def _summary(
     wall: float,
 ) -> dict[str, Any]:
     """The run's ``summary.json`` (:data:`SUMMARY_FIELDS`)."""
+    from yak54sim.core.params import boundary_values
     from yak54sim.sim.metrics import explain
 
     sim_s = len(result.log) / scenario.rates.control_hz
@@ -361,6 +368,7 @@ def _summary(
         "notes": explain(result.log, result.metrics, result.status),
         "warnings": warnings,
         "trim": jsonable(result.trim),
+        "plant": boundary_values(scenario.plant_params()),
         "simulated_s": sim_s,
         "wall_s": round(wall, 3),
         "real_time_factor": round(sim_s / wall, 2) if wall > 0 else None,
