@@ -179,7 +179,8 @@ def _calibration_header(rep: Report, f: ReproduceFindings, pngs: Mapping[str, by
         )
         return
     alone = (
-        "These are the defaults of the model and of every scenario (issue 23): `yak54sim run` "
+        "These are the defaults of the model and of every YAK-54 scenario (issue 23; another "
+        "airframe flies its own plant, docs/airframes.md): `yak54sim run` "
         "of a thesis scenario flies this plant and error budget, and prints its experiment's "
         "figures at its seed."
         if not p.off_default
@@ -827,8 +828,9 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "with the rudder; white AHRS noise), the same Cy0 at the fin (at the 0.933 m arm "
         "where the model's rudder force acts) trimmed with the rudder at zero sideslip and the "
         "yaw damper about that trim (how the aircraft is flown; `plant.fin_trim: rudder`) or "
-        "with the rudder at neutral (`plant.fin_trim: neutral`), and the chosen one "
-        f"({m.chosen}). "
+        "with the rudder at neutral (`plant.fin_trim: neutral`), the chosen one "
+        f"({m.chosen}), and the chosen one without its side force (plant.cy0 = 0, every "
+        "sensor error kept: whether the mirrored captures' asymmetry is the side force's). "
         f"Capture: the true |y| below {metrics.CAPTURE_M:g} m for good; offset, bank and "
         "sideslip: medians of the true values from 10 s after capture to the end (y > 0 right "
         "of the leg)."

@@ -403,13 +403,16 @@ PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
         ("plant.mass_scale", 1.0),
     ),
     "chosen": (),
+    "chosen without its side force": (("plant.cy0", 0.0),),
 }
 """The plant before issue 18 (Cy0 = -0.013 at the CG, 10 kg, trimmed at zero sideslip with the
 rudder), the same Cy0 as a fin force at the fin arm of the model's rudder (0.933 m) trimmed as
 the aircraft flies it (rudder trim at zero sideslip, the yaw damper about it, issue 23) and with
 the rudder at neutral (issue 18's trim), and the calibrated plant every experiment flies (the
-reproduction's, scenarios/thesis/plant.json)."""
+reproduction's, scenarios/thesis/plant.json), and that plant with its calibrated Cy0 removed
+and every sensor error kept (is a mirrored capture's asymmetry the side force's?)."""
 CHOSEN = "chosen"
+NO_SIDE_FORCE = "chosen without its side force"
 BEFORE = "before (force at the CG)"
 MIRROR_OFFSET_M = 200.0
 MIRROR_SPEEDS = (28.0, 33.0, 38.0)
@@ -458,8 +461,8 @@ MirrorKey = tuple[str, str, str, float, float, int]
 def mirror_specs(seed_list: tuple[int, ...] = (1,)) -> list[tuple[MirrorKey, RunSpec]]:
     """The side-force study's runs: the straight-leg trims (sigma_p from the right at 28, 33
     and 38 m/s, 4 m/s wind, seed 1, every plant), and the mirrored captures (every law, both
-    sides, calm and 4 m/s along the leg) on the chosen plant at every seed and on the plant
-    before calibration at seed 1."""
+    sides, calm and 4 m/s along the leg) on the chosen plant and on it without its side force
+    at every seed, and on the plant before calibration at seed 1."""
     first = seed_list[0]
     out: list[tuple[MirrorKey, RunSpec]] = []
     for plant in PLANTS:
@@ -467,7 +470,7 @@ def mirror_specs(seed_list: tuple[int, ...] = (1,)) -> list[tuple[MirrorKey, Run
             key: MirrorKey = (plant, "sigma_p", "right", v, 4.0, first)
             out.append((key, mirror_spec(plant, "sigma_p", "right", v, 4.0, first)))
     listed = {k for k, _ in out}
-    for plant, seeds_of in ((CHOSEN, seed_list), (BEFORE, (first,))):
+    for plant, seeds_of in ((CHOSEN, seed_list), (NO_SIDE_FORCE, seed_list), (BEFORE, (first,))):
         for law in MIRROR_LAWS:
             for side in ("right", "left"):
                 for w in MIRROR_WINDS.values():
