@@ -61,7 +61,7 @@ import tempfile
 import time
 import traceback
 from collections import Counter
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -182,11 +182,19 @@ class Runner:
         child.close()
         self._conn = parent
 
-    def run(self, case: Case) -> Outcome:
+    def submit(self, case: Case) -> None:
+        """Hand ``case`` to the worker (started if it is not running); :meth:`collect` waits."""
         if self._proc is None or not self._proc.is_alive():
             self._start()
         self._conn.send(case)
-        if not self._conn.poll(self.bound_s):
+        self._case, self._sent = case, time.monotonic()
+
+    def collect(self) -> Outcome:
+        """The outcome of the submitted case; a hang when it outlives ``bound_s`` from its
+        submission (the worker is killed)."""
+        case = self._case
+        left = self.bound_s - (time.monotonic() - self._sent)
+        if not self._conn.poll(max(0.0, left)):
             self._proc.kill()
             self._proc.join()
             self._proc = None
@@ -195,6 +203,10 @@ class Runner:
         return Outcome(
             case, r["code"], r["stdout"], r["stderr"], r["seconds"], r["escaped"], r["files"]
         )
+
+    def run(self, case: Case) -> Outcome:
+        self.submit(case)
+        return self.collect()
 
     def close(self) -> None:
         if self._proc is not None and self._proc.is_alive():
@@ -1007,17 +1019,35 @@ def _maker(fmt: str, work: Path) -> Callable[[random.Random, Path], tuple[str, P
     return make
 
 
-def run_corpus(fmt: str, n: int, seed: int, work: Path, runner: Runner) -> Summary:
-    """Build and run ``n`` cases of ``fmt``; each case's folder is removed once it passed."""
+def run_corpus(
+    fmt: str, n: int, seed: int, work: Path, runner: Runner | Sequence[Runner]
+) -> Summary:
+    """Build and run ``n`` cases of ``fmt``, one case in flight per runner (a serial test has
+    the machine to itself: two runners use both cores, each case still alone on one); each
+    case's folder is removed once it passed; the outcomes in the cases' order."""
+    runners = [runner] if isinstance(runner, Runner) else list(runner)
     results = []
-    for case in cases(fmt, n, seed, work):
-        o = runner.run(case)
+    busy: list[Runner] = []
+
+    def take(r: Runner) -> None:
+        o = r.collect()
         p = problems(o)
         results.append((o, p))
         if not p:
-            shutil.rmtree(case.folder, ignore_errors=True)
-        if sum(1 for x, _ in results if x.code is None) >= 3:
-            break  # three hangs: the rest would only take as long
+            shutil.rmtree(o.case.folder, ignore_errors=True)
+
+    for case in cases(fmt, n, seed, work):
+        if len(busy) == len(runners):
+            r = busy.pop(0)
+            take(r)
+            if sum(1 for x, _ in results if x.code is None) >= 3:
+                break  # three hangs: the rest would only take as long
+        else:
+            r = runners[len(busy)]
+        r.submit(case)
+        busy.append(r)
+    for r in busy:
+        take(r)
     return summarize(fmt, results)
 
 
@@ -1046,9 +1076,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=2, help="corpus seed (the slow test's: 2)")
     args = ap.parse_args(argv)
     summaries = []
-    with tempfile.TemporaryDirectory(prefix="yak54sim-fuzz-") as tmp, Runner() as runner:
+    with tempfile.TemporaryDirectory(prefix="yak54sim-fuzz-") as tmp, Runner() as a, Runner() as b:
         for fmt in args.formats or FORMATS:
-            summaries.append(run_corpus(fmt, args.cases, args.seed, Path(tmp) / fmt, runner))
+            summaries.append(run_corpus(fmt, args.cases, args.seed, Path(tmp) / fmt, (a, b)))
     print(table(summaries))
     for s in summaries:
         for line in s.failed:

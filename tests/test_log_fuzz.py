@@ -19,8 +19,9 @@ LARGE_CASES = 400
 
 @pytest.fixture(scope="module")
 def runner():
-    with Runner() as r:
-        yield r
+    """Two workers: the fuzz tests are serial (their time bound), so they have both cores."""
+    with Runner() as a, Runner() as b:
+        yield (a, b)
 
 
 def _check(summary, n: int) -> None:
