@@ -18,7 +18,7 @@ LARGE_CASES = 400
 
 
 @pytest.fixture(scope="module")
-def runner():
+def runners():
     """Two workers: the fuzz tests are serial (their time bound), so they have both cores."""
     with Runner() as a, Runner() as b:
         yield (a, b)
@@ -35,13 +35,13 @@ def _check(summary, n: int) -> None:
 @pytest.mark.serial
 @pytest.mark.xdist_group("log-fuzz")
 @pytest.mark.parametrize("fmt", FORMATS)
-def test_fuzzed_logs(fmt, tmp_path, runner):
-    _check(run_corpus(fmt, DEFAULT_CASES[fmt], 1, tmp_path, runner), DEFAULT_CASES[fmt])
+def test_fuzzed_logs(fmt, tmp_path, runners):
+    _check(run_corpus(fmt, DEFAULT_CASES[fmt], 1, tmp_path, runners), DEFAULT_CASES[fmt])
 
 
 @pytest.mark.slow
 @pytest.mark.serial
 @pytest.mark.xdist_group("log-fuzz")
 @pytest.mark.parametrize("fmt", FORMATS)
-def test_fuzzed_logs_large(fmt, tmp_path, runner):
-    _check(run_corpus(fmt, LARGE_CASES, 2, tmp_path, runner), LARGE_CASES)
+def test_fuzzed_logs_large(fmt, tmp_path, runners):
+    _check(run_corpus(fmt, LARGE_CASES, 2, tmp_path, runners), LARGE_CASES)

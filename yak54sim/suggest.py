@@ -105,27 +105,24 @@ class Suggestion:
         return [line + " (docs/equations.md section 12)"]
 
     def _c_s(self) -> float:
-        from autopilot.roll import STAAutopilot
+        return self._sta_params().c_s
 
-        return float(self.fragment.get("autopilot.roll.params.c_s", STAAutopilot.Params().c_s))
+    def _sta_params(self) -> Any:
+        """STAAutopilot.Params of the fragment's ``autopilot.roll.params.*`` keys (boundary
+        units), through the one parameter pipeline as a scenario's are."""
+        from autopilot.roll import STAAutopilot
+        from yak54sim.core.params import apply_overrides
+
+        key = "autopilot.roll.params."
+        given = {k[len(key) :]: v for k, v in self.fragment.items() if k.startswith(key)}
+        return apply_overrides(STAAutopilot.Params(), given, "autopilot.roll.params")
 
     def fragment_sta_band(self) -> float | None:
         """:func:`sta_unsaturated_band` of the fragment's sta gains (None: no sta)."""
         if self.fragment.get("autopilot.roll.law") != "sta":
             return None
-        from autopilot.roll import STAAutopilot
-
-        d = STAAutopilot.Params()
-        f = self.fragment
-        key = "autopilot.roll.params."
-        return sta_unsaturated_band(
-            float(f.get(key + "lam", d.lam)),
-            float(f.get(key + "gamma", d.gamma)),
-            float(f.get(key + "eps", d.eps)),
-            math.radians(f[key + "delta_a_max_deg"])
-            if key + "delta_a_max_deg" in f
-            else d.delta_a_max_rad,
-        )
+        p = self._sta_params()
+        return sta_unsaturated_band(p.lam, p.gamma, p.eps, p.delta_a_max_rad)
 
 
 SATURATION_WARN = 0.5

@@ -350,11 +350,24 @@ def _limits(path: Path, data: Any, travel_rad: float) -> tuple[float, float]:
     return bank * DEG, ail * DEG
 
 
-def _holds(path: Path, data: Any) -> tuple[tuple[str, tuple[tuple[str, float], ...]], ...]:
-    """The sidecar's ``holds``: each hold's gains checked by the one parameter pipeline
-    (core/params.py) against the hold's Params, as a scenario's ``autopilot.<key>`` is."""
-    from autopilot import longitudinal
+def _checked_values(path: Path, key: str, cls: type, given: dict[str, Any]) -> tuple:
+    """``given`` (boundary keys and units) checked by the one parameter pipeline (core/params.py)
+    against ``cls``, as a scenario's section of it is: ((field, SI value), ...) of the keys
+    given; a wrong key or value is an AirframeError naming ``key`` in the sidecar ``path``."""
     from yak54sim.core.params import ParamError, apply_overrides, field_name
+
+    try:
+        params = apply_overrides(cls(), given, key)
+    except ParamError as exc:
+        raise AirframeError(f"{_where(path, key)}.{exc.detail}") from None
+    names = [field_name(cls, k) for k in given]
+    return tuple((n, getattr(params, n)) for n in names if n is not None)
+
+
+def _holds(path: Path, data: Any) -> tuple[tuple[str, tuple[tuple[str, float], ...]], ...]:
+    """The sidecar's ``holds``: each hold's gains checked against the hold's Params
+    (:func:`_checked_values`), as a scenario's ``autopilot.<key>`` is."""
+    from autopilot import longitudinal
 
     classes = {
         "altitude": longitudinal.AltitudeHold.Params,
@@ -369,22 +382,14 @@ def _holds(path: Path, data: Any) -> tuple[tuple[str, tuple[tuple[str, float], .
         given = data[key]
         if not isinstance(given, dict):
             raise AirframeError(f"{_where(path, 'holds.' + key)}: must be a mapping of gains")
-        cls = classes[key]
-        try:
-            params = apply_overrides(cls(), given, f"holds.{key}")
-        except ParamError as exc:
-            raise AirframeError(f"{_where(path, 'holds.' + key)}.{exc.detail}") from None
-        names = [field_name(cls, k) for k in given]
-        out.append((key, tuple((n, getattr(params, n)) for n in names if n is not None)))
+        out.append((key, _checked_values(path, f"holds.{key}", classes[key], given)))
     return tuple(out)
 
 
 def _plant(path: Path, data: Any) -> tuple[tuple[str, Any], ...]:
     """The sidecar's ``plant``: the airframe's values of the scenario keys of
-    :data:`~yak54sim.sim.plant_params.AIRFRAME_FIELDS`, checked by the one parameter pipeline
-    (core/params.py) against PlantParams, as a scenario's ``plant:`` is."""
-    from yak54sim.core.params import ParamError, apply_overrides, field_name
-
+    :data:`~yak54sim.sim.plant_params.AIRFRAME_FIELDS`, checked against PlantParams
+    (:func:`_checked_values`) as a scenario's ``plant:`` is."""
     if not isinstance(data, dict):
         raise AirframeError(f"{_where(path, 'plant')}: must be a mapping of plant.* keys")
     for k in data:
@@ -393,12 +398,7 @@ def _plant(path: Path, data: Any) -> tuple[tuple[str, Any], ...]:
                 f"{_where(path, 'plant.' + str(k))}: not an airframe's value; allowed: "
                 f"{', '.join(_PLANT_KEYS)} (the other plant.* keys are the scenario's)"
             )
-    try:
-        params = apply_overrides(PlantParams(), data, "plant")
-    except ParamError as exc:
-        raise AirframeError(f"{_where(path, 'plant')}.{exc.detail}") from None
-    names = [field_name(PlantParams, k) for k in data]
-    return tuple((n, getattr(params, n)) for n in names if n is not None)
+    return _checked_values(path, "plant", PlantParams, data)
 
 
 _PLANT_KEYS = tuple(boundary_key(n) for n in AIRFRAME_FIELDS)

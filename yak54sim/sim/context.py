@@ -39,7 +39,7 @@ def trim_failure_message(scenario: Any, plant: Any, ic: Any, exc: Exception) -> 
     from yak54sim.core.constants import G0_MPS2
     from yak54sim.sim.plant import isa_density
 
-    changed = scenario.plant_params().changed(scenario.airframe().own_plant())
+    changed = plant.params.changed(plant.own_params)
     keys = ", ".join(
         f"plant.{k} = {v:g}" if isinstance(v, float) else f"plant.{k} = {v}"
         for k, v in changed.items()
@@ -50,7 +50,7 @@ def trim_failure_message(scenario: Any, plant: Any, ic: Any, exc: Exception) -> 
         + (f"; {keys}" if keys else "")
         + f") fails: {exc}"
     )
-    cy0 = scenario.plant_params().cy0
+    cy0 = plant.params.cy0
     qs_w = (
         0.5
         * isa_density(ic.home_alt_msl_m + ic.altitude_m)

@@ -457,9 +457,11 @@ class Plant:
         self.own_params = self.airframe.own_plant()
         """The plant-uncertainty record of the model's files as they are: only the fields of
         :attr:`params` that differ from it are written into the model."""
+        self._changed = self.params.changed(self.own_params)
+        self.servo_dead_zone_rad = self.params.servo_dead_zone_rad
+        """Half-width of the servo dead zone (rad): the trim commands through its inverse (the
+        airframe's ``servo.dead_zone_deg`` unless ``plant.servo_dead_zone_deg`` sets another)."""
         self._load_root = self._model_files_root()
-        if "servo_dead_zone_rad" in self.params.changed(self.own_params):
-            self.servo_dead_zone_rad = self.params.servo_dead_zone_rad
         self._shaper: ServoCommandShaper | None = None
         if self.params.servo_resolution_rad > 0.0 or self.params.servo_backlash_rad > 0.0:
             self._shaper = ServoCommandShaper(
@@ -505,10 +507,6 @@ class Plant:
                 raise ModelFileError(str(exc)) from None
         self.airframe = airframe
         self.cl_max = airframe.cl_max
-        self.servo_dead_zone_rad = airframe.dead_zone_rad
-        """Half-width of the servo dead zone (rad): the trim commands through its inverse. The
-        airframe's (its sidecar's ``servo.dead_zone_deg``) unless ``plant.servo_dead_zone_deg``
-        sets another (:meth:`__init__`)."""
         self.servo_travel_rad = airframe.travel_rad
         self.throttle_servo_span_rad = airframe.throttle_span_rad
         self.alpha_stall_rad = airframe.alpha_stall_rad
@@ -518,7 +516,7 @@ class Plant:
         load-time fields of ``params`` and the sidecar's added servo written into it (kept
         in ``self._copy`` for the plant's lifetime)."""
         self._copy: tempfile.TemporaryDirectory[str] | None = None
-        changed = _LOAD_TIME_FIELDS & set(self.params.changed(self.own_params))
+        changed = _LOAD_TIME_FIELDS & set(self._changed)
         if not changed and self.airframe.added_servo is None:
             return self.aircraft_root
         self._copy = tempfile.TemporaryDirectory(prefix="yak54sim-model-")
@@ -589,7 +587,7 @@ class Plant:
         constants once at load: ``mass_scale`` (empty weight and fuel), ``ixx/iyy/izz_scale``,
         ``servo_delay_s`` and ``servo_bandwidth_scale`` (natural frequency of (A.1): c3 = c6 =
         729 k^2, c5 = 48 k) are written into a copy of the model (:func:`write_model_copy`)."""
-        changed = self.params.changed(self.own_params)
+        changed = self._changed
         for name, prop in _RUNTIME_PROPERTIES.items():
             if name in changed:
                 self._node(prop).set_double_value(float(changed[name]))
