@@ -84,13 +84,8 @@ def _seed_count_text(c: SeedCount, n_seeds: int, what: str) -> str:
     return text
 
 
-def headline_text(h: HeadlineCounts) -> str:
-    """The headline paragraph of the counts ``h``: strong prediction figures first (at the
-    median over the seeds, robust, the spread of the count over the seeds), weak ones apart,
-    the training set apart; figures that cannot fail and section 4.4's stand-in are never
-    counted (issue 23). A record without the counts over the seeds gives the earlier text."""
-    if h.over_seeds is None:
-        return _headline_before_seeds(h)
+def _scope_and_stop(h: HeadlineCounts) -> tuple[str, str]:
+    """The headline's selection phrase and its interrupted sentence (each "" when none)."""
     scope = "" if not h.only else f" (selection --only {h.only})"
     stopped = (
         " INTERRUPTED by a signal: only the runs that finished were evaluated; an experiment "
@@ -98,6 +93,17 @@ def headline_text(h: HeadlineCounts) -> str:
         if h.interrupted
         else ""
     )
+    return scope, stopped
+
+
+def headline_text(h: HeadlineCounts) -> str:
+    """The headline paragraph of the counts ``h``: strong prediction figures first (at the
+    median over the seeds, robust, the spread of the count over the seeds), weak ones apart,
+    the training set apart; figures that cannot fail and section 4.4's stand-in are never
+    counted (issue 23). A record without the counts over the seeds gives the earlier text."""
+    if h.over_seeds is None:
+        return _headline_before_seeds(h)
+    scope, stopped = _scope_and_stop(h)
     o = h.over_seeds
     n = len(o.seeds)
     over = f"{n} seeds ({o.seeds[0]}-{o.seeds[-1]})" if n > 1 else f"seed {o.seeds[0]}"
@@ -134,13 +140,7 @@ def headline_text(h: HeadlineCounts) -> str:
 def _headline_before_seeds(h: HeadlineCounts) -> str:
     """The headline of a record written before issue 23 (no counts over the seeds)."""
     a = h.all.new
-    scope = "" if not h.only else f" (selection --only {h.only})"
-    stopped = (
-        " INTERRUPTED by a signal: only the runs that finished were evaluated; an experiment "
-        "whose runs were not all flown has its figures missing."
-        if h.interrupted
-        else ""
-    )
+    scope, stopped = _scope_and_stop(h)
     parts = [
         f"{COUNT_PREFIX} {a.experiments_inside} of {a.experiments} experiments (every banded "
         f"figure inside), {a.rows_inside} of {a.rows} banded figures{scope}, time figures read "
