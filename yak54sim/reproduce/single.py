@@ -59,6 +59,11 @@ def differs_from(scenario: Any, key: str, value: Any) -> bool:
         mine = _value(scenario, key)
     except AttributeError:
         return True
+    return _differs(mine, value)
+
+
+def _differs(mine: Any, value: Any) -> bool:
+    """True when ``mine`` is not ``value`` (numbers to 1e-12)."""
     if isinstance(value, float) and isinstance(mine, (int, float)):
         return not math.isclose(float(mine), value, rel_tol=1e-12, abs_tol=1e-15)
     return bool(mine != value)
@@ -68,12 +73,14 @@ def differences(scenario: Any) -> list[str]:
     """The reproduction's plant and error-budget values this run does not have."""
     out = []
     for key, value in plant_choice.chosen_changes():
-        if differs_from(scenario, key, value):
-            try:
-                mine = _value(scenario, key)
-            except AttributeError:
-                mine = "(no such key)"
-            out.append(f"{key} = {mine} (the reproduction's: {value})")
+        try:
+            mine = _value(scenario, key)
+        except AttributeError:
+            mine = "(no such key)"
+        else:
+            if not _differs(mine, value):
+                continue
+        out.append(f"{key} = {mine} (the reproduction's: {value})")
     return out
 
 
