@@ -465,7 +465,7 @@ def _flight_mode(log: _Log, b: Build) -> None:
 
 def _land_detector(log: _Log, b: Build) -> None:
     """in_air per row: STAT.isFlying, a state held until it changes (the rows before its
-    first record take its value: :func:`yak54sim.flight.imported.finish`)."""
+    first record take its value: :func:`yak54sim.flight.finishing.finish`)."""
     stat = log["STAT"]
     if stat and "isFlying" in stat[0]:
         t = _arr(stat, "TimeUS") * 1e-6

@@ -507,7 +507,7 @@ def _vtol_state(topics: _Topics, b: Build) -> None:
 
 def _land_detector(topics: _Topics, b: Build) -> None:
     """in_air per row: 1 - vehicle_land_detected.landed, held until it changes (the rows before
-    its first sample take its value: :func:`yak54sim.flight.imported.finish`)."""
+    its first sample take its value: :func:`yak54sim.flight.finishing.finish`)."""
     c = b.columns
     land = topics.first("vehicle_land_detected", field="landed")
     if land is not None:
