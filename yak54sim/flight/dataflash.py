@@ -163,7 +163,7 @@ def import_dataflash(
     notes = [f"{printed} (records it could not read are left out)"] if printed else []
     with refusal_says(printed):
         try:
-            return _imported(path, msgs, notes, rate_hz, throws, dict(channels or {}), counts)
+            return _imported(path, msgs, notes, rate_hz, throws, channels, counts)
         except _NotANumber as exc:
             raise LogImportError(
                 f"{path}: {exc} (the log's FMT record for it is corrupt)"
@@ -204,7 +204,7 @@ def _imported(
         path, _arr(msgs["ATT"], "TimeUS") * 1e-6, rate_hz, "ATT.TimeUS (us since boot)"
     )
     b = Build(path, Columns(grid, float(grid[0])), throws, notes=notes, params=dict(params))
-    log = _Log(msgs, params, plane, quadplane, firmware, dict(channels or {}), dict(counts or {}))
+    log = _Log(msgs, params, plane, quadplane, firmware, channels, counts)
     run_channels(CHANNELS, log, b)
     frame, segments = finish(b, "MODE.ModeNum in AUTO, RTL, LOITER, GUIDED,")
     return import_result(
