@@ -437,8 +437,17 @@ class Build:
         """The three surface columns from the autopilot's normalized commands (aileron,
         elevator, rudder, -1..1) at ``t_src``, with their signs and throws
         (:data:`SURFACE_COLUMNS`); ``sources`` says where each came from."""
-        for (col, surface, sign), cmd, src in zip(SURFACE_COLUMNS, commands, sources, strict=True):
-            self.put(col, t_src, sign * np.asarray(cmd, float) * self.throw_rad(surface), src)
+        for spec, cmd, src in zip(SURFACE_COLUMNS, commands, sources, strict=True):
+            self.put_surface(spec, t_src, cmd, src)
+
+    def put_surface(
+        self, spec: tuple[str, str, float], t_src: Any, command: Any, source: str
+    ) -> None:
+        """One surface column (``spec``: a (column, surface, sign) of :data:`SURFACE_COLUMNS`)
+        from the autopilot's normalized command (-1..1) at ``t_src``: sign x command x the
+        surface's throw, rad."""
+        col, surface, sign = spec
+        self.put(col, t_src, sign * np.asarray(command, float) * self.throw_rad(surface), source)
 
 
 @dataclass(frozen=True)

@@ -357,7 +357,8 @@ def put_output_commands(
             + "); give the aircraft's own with --channels"
         )
     used = []
-    for col, surface, sign in SURFACE_COLUMNS:
+    for spec in SURFACE_COLUMNS:
+        col, surface, sign = spec
         ch = channels.get(surface)
         field_ = None if ch is None else output(ch)
         if field_ is None:
@@ -367,10 +368,10 @@ def put_output_commands(
             continue
         lo, trim, hi, rev = ardupilot_range(params, ch)
         cmd = normalized_command(pwm_of(ch), lo, trim, hi, rev)
-        b.put(
-            col,
+        b.put_surface(
+            spec,
             t,
-            sign * cmd * b.throw_rad(surface),
+            cmd,
             f"{field_} ({how[surface]}; PWM (pwm - trim)/half-range {lo:g}/{trim:g}/{hi:g}, "
             f"sign {rev:+g}) x {'+' if sign > 0 else '-'}throw",
         )
