@@ -548,16 +548,20 @@ def _mission(topics: _Topics, b: Build) -> None:
         return
     d = nav[1]
     seen: dict[int, fmt.MissionItem] = {}
-    for k in range(len(d["sequence_current"])):
+    n = len(d["sequence_current"])
+    radius, lat, lon, alt = (
+        d.get(f, [0.0] * n) for f in ("loiter_radius", "latitude", "longitude", "altitude")
+    )
+    for k in range(n):
         it = ms.item(
             b.path,
             d["sequence_current"][k],
             d["nav_cmd"][k],
             0,
-            (0.0, 0.0, d.get("loiter_radius", [0.0] * (k + 1))[k], 0.0),
-            d.get("latitude", [0.0] * (k + 1))[k],
-            d.get("longitude", [0.0] * (k + 1))[k],
-            d.get("altitude", [0.0] * (k + 1))[k],
+            (0.0, 0.0, radius[k], 0.0),
+            lat[k],
+            lon[k],
+            alt[k],
             "navigator_mission_item",
         )
         seen.setdefault(it.seq, it)
