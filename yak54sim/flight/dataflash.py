@@ -163,7 +163,7 @@ def import_dataflash(
     notes = [f"{printed} (records it could not read are left out)"] if printed else []
     with refusal_says(printed):
         try:
-            return _imported(path, msgs, notes, rate_hz, throws, dict(channels or {}), counts)
+            return _imported(path, msgs, notes, rate_hz, throws, channels, counts)
         except _NotANumber as exc:
             raise LogImportError(
                 f"{path}: {exc} (the log's FMT record for it is corrupt)"
@@ -204,7 +204,7 @@ def _imported(
         path, _arr(msgs["ATT"], "TimeUS") * 1e-6, rate_hz, "ATT.TimeUS (us since boot)"
     )
     b = Build(path, Columns(grid, float(grid[0])), throws, notes=notes, params=dict(params))
-    log = _Log(msgs, params, plane, quadplane, firmware, dict(channels or {}), dict(counts or {}))
+    log = _Log(msgs, params, plane, quadplane, firmware, channels, counts)
     run_channels(CHANNELS, log, b)
     frame, segments = finish(b, "MODE.ModeNum in AUTO, RTL, LOITER, GUIDED,")
     return import_result(
@@ -465,7 +465,7 @@ def _flight_mode(log: _Log, b: Build) -> None:
 
 def _land_detector(log: _Log, b: Build) -> None:
     """in_air per row: STAT.isFlying, a state held until it changes (the rows before its
-    first record take its value: :func:`yak54sim.flight.imported.finish`)."""
+    first record take its value: :func:`yak54sim.flight.finishing.finish`)."""
     stat = log["STAT"]
     if stat and "isFlying" in stat[0]:
         t = _arr(stat, "TimeUS") * 1e-6
