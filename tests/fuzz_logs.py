@@ -204,10 +204,6 @@ class Runner:
             case, r["code"], r["stdout"], r["stderr"], r["seconds"], r["escaped"], r["files"]
         )
 
-    def run(self, case: Case) -> Outcome:
-        self.submit(case)
-        return self.collect()
-
     def close(self) -> None:
         if self._proc is not None and self._proc.is_alive():
             self._conn.send(None)
@@ -1019,13 +1015,10 @@ def _maker(fmt: str, work: Path) -> Callable[[random.Random, Path], tuple[str, P
     return make
 
 
-def run_corpus(
-    fmt: str, n: int, seed: int, work: Path, runner: Runner | Sequence[Runner]
-) -> Summary:
+def run_corpus(fmt: str, n: int, seed: int, work: Path, runners: Sequence[Runner]) -> Summary:
     """Build and run ``n`` cases of ``fmt``, one case in flight per runner (a serial test has
     the machine to itself: two runners use both cores, each case still alone on one); each
     case's folder is removed once it passed; the outcomes in the cases' order."""
-    runners = [runner] if isinstance(runner, Runner) else list(runner)
     results = []
     busy: list[Runner] = []
 

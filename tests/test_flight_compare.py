@@ -15,9 +15,10 @@ from findings_check import same_report
 from yak54sim.docs import read_findings
 from yak54sim.exit_codes import BAD_INPUT, OK
 from yak54sim.flight import align
+from yak54sim.flight.autopilot_wind import MAHALANOBIS_95
 from yak54sim.flight.cli.compare_flight import main as compare_main
 from yak54sim.flight.compare import GIVEN, CompareError, compare_flight, wind_difference
-from yak54sim.flight.report import NOISE_FACTOR, WIND_MAHALANOBIS_95
+from yak54sim.flight.report import NOISE_FACTOR
 from yak54sim.run import main as run_main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -95,7 +96,7 @@ def test_other_seed_gives_noise_sized_differences(seed_cmp):
         ratio = d.rms[q] / seed_cmp.noise_rms[q]
         assert 1.0 / NOISE_FACTOR < ratio < NOISE_FACTOR, (q, ratio)
     dw, m = wind_difference(seed_cmp.wind, seed_cmp.sim_winds[GIVEN])
-    assert m < WIND_MAHALANOBIS_95
+    assert m < MAHALANOBIS_95
     # the segments cover the overlap and name the circuit's legs
     segs = seed_cmp.differences[GIVEN].segments
     assert sum(s.n for s in segs) == d.n
@@ -122,7 +123,7 @@ def test_wind_error_is_visible_and_reported(runs, tmp_path, capsys):
     res = json.loads(capsys.readouterr().out)
     w = res["sim_winds"][GIVEN]
     assert w["difference_mps"] == pytest.approx(3.0, abs=0.5)
-    assert w["mahalanobis"] > 2.0 * WIND_MAHALANOBIS_95
+    assert w["mahalanobis"] > 2.0 * MAHALANOBIS_95
     (sim,) = read_findings(out).sim_winds  # the report's verdict on it
     assert sim.label == GIVEN and sim.beyond and sim.mahalanobis == w["mahalanobis"]
     # and the ground speed differs by more than another seed explains

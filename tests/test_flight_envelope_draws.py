@@ -11,7 +11,6 @@ import pytest
 from scipy.stats import norm
 
 from yak54sim.flight.envelope import (
-    AIRSPEED_CLIP_MPS,
     IC_STD,
     MAX_WIND_MPS,
     WIND_STREAMS,
@@ -24,6 +23,8 @@ from yak54sim.sim.scenario import load_scenario
 from yak54sim.sweep.seeding import key_rng, noise_seed
 
 SEED = 31
+YAK54_INITIAL_AIRSPEED_MPS = (22.0, 45.0)
+"""aircraft/yak54/airframe.yaml's trim.initial_airspeed_mps: the dispersed airspeed's clamp."""
 
 
 def _wind(cov=((0.04, 0.0), (0.0, 0.09))) -> WindEstimate:
@@ -71,7 +72,7 @@ def test_draws_are_the_seeding_streams(scenario, tmp_path):
         for key, std in IC_STD.items():
             want = means[key] + std * norm.ppf(key_rng(SEED, k, key).random())
             if key == "initial.airspeed_mps":
-                want = min(max(want, AIRSPEED_CLIP_MPS[0]), AIRSPEED_CLIP_MPS[1])
+                want = min(max(want, YAK54_INITIAL_AIRSPEED_MPS[0]), YAK54_INITIAL_AIRSPEED_MPS[1])
             assert row[key] == pytest.approx(want, abs=1e-12), (k, key)
         zn, ze = (norm.ppf(key_rng(SEED, k, s).random()) for s in WIND_STREAMS)
         wn, we = -3.0 + 0.2 * zn, 1.5 + 0.3 * ze  # diagonal covariance: sigma 0.2 and 0.3 m/s

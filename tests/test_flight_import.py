@@ -372,3 +372,18 @@ def test_px4_older_rates_and_missing_topics(ulog):
     )
     with pytest.raises(LogImportError, match="never had a 3-D fix"):
         import_ulog(ULG, ulog=_variant(ulog, drop=("vehicle_gps_position",), add=(nofix,)))
+
+
+def test_message_rates_are_counts_over_the_logs_span(px4, ardu, ulog):
+    """format.MessageRate: a message type's count over the log's span (the rows' span) in every
+    importer; the ULog's was (count - 1) over its own topic's span (vehicle_gps_position: its
+    5.0 Hz cadence, not how many fixes the log holds per second)."""
+    for imported in (px4, ardu):
+        span = imported.frame["t_s"].iloc[-1] - imported.frame["t_s"].iloc[0]
+        rates = imported.sidecar.summary.message_rates
+        assert rates
+        for r in rates.values():
+            # rate_hz is rounded to 4 decimals: half a unit of the 4th at most
+            assert r.rate_hz == pytest.approx(r.count / span, abs=5.0001e-5)
+    gps = _topic(ulog, "vehicle_gps_position").data["timestamp"]
+    assert px4.sidecar.summary.message_rates["vehicle_gps_position"].count == len(gps)

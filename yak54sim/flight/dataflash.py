@@ -555,9 +555,7 @@ def _events(log: _Log, b: Build) -> None:
             t = float(r.get("TimeUS", 0) or 0) * 1e-6 - t0
             what = fmt.one_line(text(r))[:200]
             b.events.append(fmt.LogEvent(t_s=round(t, 3), kind=kind, text=what))
-    span = float(b.rows_t[-1] - b.rows_t[0])
-    for name, n in sorted(log.counts.items()):
-        b.rates[name] = fmt.MessageRate(count=n, rate_hz=round(n / span, 4) if span > 0 else None)
+    b.put_rates(sorted(log.counts.items()))
 
 
 CHANNELS: tuple[Channel[_Log], ...] = (

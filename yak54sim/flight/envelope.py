@@ -55,10 +55,6 @@ IC_STD: Mapping[str, float] = {
 }
 """Standard deviations of the initial-condition dispersion (boundary units): the GPS position
 (0.5 m noise and 1 m drift of the default sensor model, doubled), the AHRS heading, the pitot."""
-AIRSPEED_CLIP_MPS = (22.0, 45.0)
-"""The YAK-54's range the dispersed initial airspeed is clamped to: its sidecar's
-``trim.initial_airspeed_mps`` (every airframe's own range, ``Airframe.initial_speeds_mps``, is
-the one used)."""
 MAX_WIND_MPS = 30.0
 """Largest drawn wind speed (m/s; the scenario's limit)."""
 WIND_STREAMS = ("wind.north_mps", "wind.east_mps")
@@ -136,7 +132,7 @@ def envelope_sweep(scenario: Any, runs: int, seed: int, path: Path) -> Any:
     """The envelope as a sweep (``yak54sim.sweep.sweepfile.LoadedSweep``): ``scenario`` inline as
     the base, ``runs`` draws seeded ``seed``, the initial conditions as ``normal`` keys around
     the scenario's values (:data:`IC_STD`; the airspeed clamped to the initial airspeeds of the
-    scenario's airframe, :data:`AIRSPEED_CLIP_MPS` for the YAK-54).
+    scenario's airframe, ``Airframe.initial_speeds_mps``).
     ``path``: where its file goes (the sweep folder's ``sweep.yaml``)."""
     from yak54sim.sim import safe_yaml
     from yak54sim.sweep.sweepfile import sweep_from_data

@@ -20,7 +20,13 @@ import numpy as np
 
 from yak54sim.analysis.findings import FigureNote
 from yak54sim.flight.airframe_check import model_name
-from yak54sim.flight.autopilot_wind import MAHALANOBIS_95, AutopilotWind, WindAgreement
+from yak54sim.flight.autopilot_wind import (
+    MAHALANOBIS_95,
+    AutopilotWind,
+    WindAgreement,
+    agreement,
+    comparable,
+)
 from yak54sim.flight.autopilot_wind import METHOD as AUTOPILOT_METHOD
 from yak54sim.flight.compare import (
     FLIGHT,
@@ -35,9 +41,6 @@ from yak54sim.flight.feasibility import MissionFeasibility
 from yak54sim.flight.replay import InitialState
 from yak54sim.flight.wind import WindEstimate
 
-WIND_MAHALANOBIS_95 = MAHALANOBIS_95
-"""95 % point of the Mahalanobis distance for two components (chi-square, 2 dof): the one of
-:mod:`yak54sim.flight.autopilot_wind`."""
 NOISE_FACTOR = 2.0
 """A difference is "beyond the noise" when its RMS exceeds this many times the RMS difference a
 new noise seed alone gives."""
@@ -121,8 +124,6 @@ def wind_finding(est: WindEstimate | None) -> WindFinding | None:
 
 
 def autopilot_findings(ours: WindEstimate | None, ap: Any, absent: str) -> AutopilotWindFindings:
-    from yak54sim.flight.autopilot_wind import agreement, comparable
-
     both = not absent and comparable(ours, ap)
     return AutopilotWindFindings(absent, ap, agreement(ours, ap) if both else None)
 
@@ -171,7 +172,7 @@ class SimWind:
     mahalanobis: float
     """Mahalanobis distance of the difference with both fits' covariances."""
     beyond: bool
-    """The distance is beyond the 95 % point (:data:`WIND_MAHALANOBIS_95`)."""
+    """The distance is beyond the 95 % point (``autopilot_wind.MAHALANOBIS_95``)."""
 
 
 @dataclass(frozen=True)
@@ -351,7 +352,7 @@ def _sim_winds(c: Comparison) -> tuple[SimWind, ...]:
             out.append(SimWind(lab, None, refused, math.nan, math.nan, False))
             continue
         dw, m = wind_difference(c.wind, est)
-        out.append(SimWind(lab, est, "", dw, m, bool(m > WIND_MAHALANOBIS_95)))
+        out.append(SimWind(lab, est, "", dw, m, bool(m > MAHALANOBIS_95)))
     return tuple(out)
 
 

@@ -429,6 +429,14 @@ class Build:
         """A state column held until it changes (:meth:`Columns.hold`)."""
         self.columns.hold(name, t_src, values, source)
 
+    def put_rates(self, counts: Iterable[tuple[str, int]], span_s: float | None = None) -> None:
+        """Every message type's count and rate (``format.MessageRate``: the count over the
+        log's span, ``span_s``; default the rows' span)."""
+        span = float(self.rows_t[-1] - self.rows_t[0]) if span_s is None else span_s
+        for name, n in counts:
+            rate = round(n / span, 4) if span > 0 else None
+            self.rates[name] = fmt.MessageRate(count=int(n), rate_hz=rate)
+
     def throw_rad(self, surface: str) -> float:
         """The throw of ``surface`` (aileron, elevator, rudder) at full command, rad."""
         return math.radians(self.throws[surface])

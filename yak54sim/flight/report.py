@@ -28,6 +28,7 @@ import numpy as np  # noqa: E402
 from yak54sim.analysis.findings import FigureNote  # noqa: E402
 from yak54sim.analysis.report import Report  # noqa: E402
 from yak54sim.core.constants import DEG_PER_RAD  # noqa: E402
+from yak54sim.flight.autopilot_wind import MAHALANOBIS_95  # noqa: E402
 from yak54sim.flight.compare import (  # noqa: E402
     CLOSED,
     FLIGHT,
@@ -38,7 +39,6 @@ from yak54sim.flight.compare import (  # noqa: E402
 )
 from yak54sim.flight.findings import (  # noqa: E402
     NOISE_FACTOR,
-    WIND_MAHALANOBIS_95,
     AutopilotWindFindings,
     ComparisonFindings,
     SegmentFindings,
@@ -543,8 +543,6 @@ def _from(speed: float, from_deg: float, std: float | None = None) -> str:
 
 def autopilot_wind_section(r: Report, ap: AutopilotWindFindings, ours: WindFinding | None) -> None:
     """The autopilot's own wind beside ours over the same window."""
-    from yak54sim.flight.autopilot_wind import MAHALANOBIS_95
-
     if ap.absent:
         r.paragraph(f"The autopilot's own wind estimate: none to compare with ({ap.absent}).")
         return
@@ -621,7 +619,7 @@ def _sim_wind_table(r: Report, f: ComparisonFindings) -> None:
         ],
         rows,
         caption="The same fit on each simulated log: a simulated wind that differs from the "
-        f"flight's shows here first (beyond = distance > {WIND_MAHALANOBIS_95:.2f}, the 95 % "
+        f"flight's shows here first (beyond = distance > {MAHALANOBIS_95:.2f}, the 95 % "
         "point for two components).",
     )
 

@@ -32,9 +32,12 @@ def flight_sidecar(
     rate_hz: float | None = None,
 ) -> fmt.Sidecar:
     """The sidecar of a simulated flight: origin = the scenario's home; ``simulated`` true; a
-    fixed-wing (the YAK-54); rows at the simulator's loop steps (``rate_hz``: the rows' rate
-    when every n-th step is kept). No segments and no autopilot wind: a simulated log is
-    automatic throughout, and its logger writes no wind estimate."""
+    fixed-wing, the scenario's airframe (``plant.aircraft``) as the vehicle; rows at the
+    simulator's loop steps (``rate_hz``: the rows' rate when every n-th step is kept). No
+    segments and no autopilot wind: a simulated log is automatic throughout, and its logger
+    writes no wind estimate."""
+    airframe = scenario.airframe()
+    vehicle = "scaled YAK-54" if airframe.is_default else airframe.name
     i = scenario.initial
     digest = hashlib.sha256(scenario.to_yaml().encode("utf-8")).hexdigest()
     return fmt.Sidecar(
@@ -45,7 +48,7 @@ def flight_sidecar(
             kind="yak54sim", file=f"{scenario.name} seed {seed}", sha256=digest, simulated=True
         ),
         firmware="yak54sim (simulated; not a real flight)",
-        vehicle="scaled YAK-54 (JSBSim model)",
+        vehicle=f"{vehicle} (JSBSim model)",
         scenario=scenario_ref,
         airframe="fixed_wing",
         rows=fmt.RowTiming(

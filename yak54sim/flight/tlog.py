@@ -1183,9 +1183,7 @@ def _rates(s: _Stream, b: Build) -> None:
     """Every message type the vehicle sent: its count over the autopilot clock's span."""
     key = next(iter(s.read.systems))
     span = float(s.clock.boot[-1] - s.clock.boot[0]) if s.clock.boot.size else 0.0
-    for kind, n in sorted(s.read.counts.get(key, Counter()).items()):
-        rate = round(n / span, 4) if span > 0 else None
-        b.rates[kind] = fmt.MessageRate(count=int(n), rate_hz=rate)
+    b.put_rates(sorted(s.read.counts.get(key, Counter()).items()), span)
 
 
 CHANNELS: tuple[Channel[_Stream], ...] = (

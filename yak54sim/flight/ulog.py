@@ -571,17 +571,15 @@ def _mission(topics: _Topics, b: Build) -> None:
 
 
 def _events(topics: _Topics, b: Build) -> None:
-    """The logged messages (PX4's log text) and every topic's sample count and rate."""
+    """The logged messages (PX4's log text) and every topic's sample count and rate: its count
+    over the log's span (the rows' span, as the DataFlash importer counts;
+    ``format.MessageRate``)."""
     t0 = float(b.rows_t[0])
     for m in getattr(topics.ulog, "logged_messages", []) or []:
         text = fmt.one_line(str(getattr(m, "message", "")))[:200]
         t = float(getattr(m, "timestamp", 0)) * 1e-6 - t0
         b.events.append(fmt.LogEvent(t_s=round(t, 3), kind="statustext", text=text))
-    for name, d in sorted(topics.by_name.items()):
-        t = _t(d.data)
-        span = float(t[-1] - t[0]) if t.size > 1 else 0.0
-        rate = round((t.size - 1) / span, 4) if span > 0 else None
-        b.rates[name] = fmt.MessageRate(count=int(t.size), rate_hz=rate)
+    b.put_rates((name, len(d.data["timestamp"])) for name, d in sorted(topics.by_name.items()))
 
 
 def _start_utc(topics: _Topics, b: Build) -> str:
