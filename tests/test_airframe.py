@@ -417,3 +417,16 @@ def test_a_sidecar_plant_section_sets_its_scenarios_defaults(tmp_path):
     p = sc.plant_params()
     assert (p.cy0, p.servo_delay_s, p.servo_resolution_rad) == (0.004, 0.03, 0.0)
     assert resolve(str(folder)).own_plant().cy0 == 0.0  # the model file still holds 0
+
+
+def test_a_simulated_flight_log_names_the_airframe_flown():
+    """A simulated flight's sidecar says which model flew it: the rascal's log is not called a
+    YAK-54's (the YAK-54's words are unchanged: the flight sample's sidecar)."""
+    from yak54sim.flight.simlog import flight_sidecar
+    from yak54sim.sim.scenario import load_scenario
+
+    rascal = load_scenario(CAPTURE)
+    assert rascal.plant.aircraft == "rascal"
+    assert flight_sidecar(rascal, 1).vehicle == "rascal (JSBSim model)"
+    yak = load_scenario(ROOT / "scenarios" / "loiter.yaml")
+    assert flight_sidecar(yak, 1).vehicle == "scaled YAK-54 (JSBSim model)"

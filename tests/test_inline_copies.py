@@ -392,17 +392,19 @@ class _Setters:
 @given(throttle=_ANY)
 def test_the_throttle_clamps_are_the_builtins(throttle):
     """Plant.set_controls clamps the throttle to min(1.0, max(0.0, throttle)); the shaped
-    path clamps it so before the shaping too (the loop's command, every step)."""
+    path clamps it so before the shaping too (the loop's command, every step), and hands on
+    what the shaping returns, the throttle clamped again (a shaper that moves every command, the
+    throttle past 1)."""
     seen: list[float] = []
 
     def shape(a: float, e: float, r: float, t: float) -> tuple[float, float, float, float]:
         seen.append(t)
-        return a, e, r, t
+        return 2.0 * a, 2.0 * e, 2.0 * r, t + 0.75
 
     fake = _Setters(shape)
     Plant.set_controls(fake, 0.0, 0.0, 0.0, throttle)
     assert same(fake.sent[3], min(1.0, max(0.0, throttle)))
     Plant._set_shaped_controls(fake, 0.1, -0.2, 0.3, throttle)
     assert same(seen[0], min(1.0, max(0.0, throttle)))
-    assert same(fake.sent[3], min(1.0, max(0.0, seen[0])))
-    assert fake.sent[:3] == [0.1, -0.2, 0.3]
+    assert same(fake.sent[3], min(1.0, max(0.0, seen[0] + 0.75)))
+    assert fake.sent[:3] == [0.2, -0.4, 0.6]

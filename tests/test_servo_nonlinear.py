@@ -3,6 +3,7 @@ the dead zone as a plant key: by hand, and on the plant (flight commands shaped,
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -24,6 +25,24 @@ def test_resolution_rounds_to_the_step():
     assert r == 0.0
     # throttle in steps of its servo angle: 0.1 deg of 100 deg = 0.001
     assert t == pytest.approx(0.501, abs=1e-12)
+
+
+def test_throttle_steps_are_the_airframes_servo_span():
+    """The throttle's steps are the resolution over the airframe's throttle servo span: 0.1 deg
+    of the rascal's 60 deg is 1/600, where the YAK-54's 100 deg gives 0.001; a plant flying the
+    rascal hands its shaper the rascal's span."""
+    from yak54sim.sim.aircraft import resolve
+
+    sh = ServoCommandShaper(0.1 * DEG, 0.0, 60.0 * DEG)
+    assert sh.shape(0.0, 0.0, 0.0, 0.5 + 0.0013)[3] == pytest.approx(0.5 + 1 / 600, abs=1e-12)
+    rascal = resolve("rascal")
+    assert rascal.throttle_span_rad == pytest.approx(60.0 * DEG)
+    params = dataclasses.replace(rascal.default_plant(), servo_resolution_rad=0.1 * DEG)
+    pl = Plant(params=params, airframe=rascal)
+    assert pl._shaper is not None
+    assert pl._shaper.shape(0.0, 0.0, 0.0, 0.5 + 0.0013)[3] == pytest.approx(0.5 + 1 / 600)
+    with pytest.raises(ValueError, match="throttle servo span"):
+        ServoCommandShaper(0.1 * DEG, 0.0, 0.0)
 
 
 def test_play_holds_until_the_command_leaves_it():

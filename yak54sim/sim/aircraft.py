@@ -45,7 +45,7 @@ from typing import Any
 
 from yak54sim.core.constants import RAD_PER_DEG
 from yak54sim.core.params import boundary_key
-from yak54sim.sim.plant_params import AIRFRAME_FIELDS, SCALE_FIELDS, PlantParams
+from yak54sim.sim.plant_params import AIRCRAFT_MODEL, AIRFRAME_FIELDS, PlantParams
 
 DEG = RAD_PER_DEG
 SIDECAR = "airframe.yaml"
@@ -137,15 +137,13 @@ class Airframe:
         """The plant-uncertainty record of the model's files as they are (for the YAK-54:
         :data:`yak54sim.sim.plant_params.AIRCRAFT_MODEL`): what the plant compares a scenario's
         ``plant.*`` values with, writing only those that differ."""
-        return PlantParams(
+        # AIRCRAFT_MODEL's other fields are the model as it is (a force at the CG, every scale
+        # 1, no command step or play), for any airframe
+        return dataclasses.replace(
+            AIRCRAFT_MODEL,
             cy0=self.own_cy0,
-            side_force_model="cg",
-            fin_trim="rudder",
-            **{f: 1.0 for f in SCALE_FIELDS},
             servo_delay_s=self.own_servo_delay_s,
             servo_dead_zone_rad=self.dead_zone_rad,
-            servo_resolution_rad=0.0,
-            servo_backlash_rad=0.0,
         )
 
     def default_plant(self) -> PlantParams:

@@ -39,7 +39,7 @@ def trim_failure_message(scenario: Any, plant: Any, ic: Any, exc: Exception) -> 
     from yak54sim.core.constants import G0_MPS2
     from yak54sim.sim.plant import isa_density
 
-    changed = plant.params.changed(plant.own_params)
+    changed = plant.changed
     keys = ", ".join(
         f"plant.{k} = {v:g}" if isinstance(v, float) else f"plant.{k} = {v}"
         for k, v in changed.items()
@@ -90,14 +90,15 @@ class RunContext:
         self._trims: dict[tuple[Any, ...], Any] = {}
 
     @staticmethod
-    def trim_key(scenario: Any, plant: Any, ic: Any, wind_ned: tuple[float, ...]) -> tuple:
-        """Everything the trim solution depends on (exact values)."""
-        params = scenario.plant_params()
+    def trim_key(plant: Any, ic: Any, wind_ned: tuple[float, ...]) -> tuple:
+        """Everything the trim solution depends on (exact values): the model, the plant's
+        record (``plant.params``, the scenario's as it was built), the initial conditions and
+        the wind."""
         return (
             str(plant.aircraft_root),
             plant.model,
             plant.physics_hz,
-            dataclasses.astuple(params),
+            dataclasses.astuple(plant.params),
             dataclasses.astuple(ic),
             tuple(float(w) for w in wind_ned),
         )
@@ -115,7 +116,7 @@ class RunContext:
             params=scenario.plant_params(),
             airframe=scenario.airframe(),
         )
-        key = self.trim_key(scenario, plant, ic, wind)
+        key = self.trim_key(plant, ic, wind)
         with self._lock:
             self.runs += 1
             solution = self._trims.get(key)

@@ -59,7 +59,7 @@ from yak54sim.sim.plant_model import (
     dead_zone_inverse,
     isa_density,
 )
-from yak54sim.sim.plant_params import AIRCRAFT_MODEL, PlantParams
+from yak54sim.sim.plant_params import PlantParams
 from yak54sim.sim.servo_nonlinear import ServoCommandShaper
 from yak54sim.sim.trim import TrimResult, TrimSolution, establish, solve
 
@@ -198,18 +198,19 @@ def _set_element(text: str, pattern: str, value: float, what: str) -> str:
 
 
 def write_model_copy(
-    root: Path, model: str, params: PlantParams, dest: Path, airframe: Airframe | None = None
+    root: Path, model: str, params: PlantParams, dest: Path, airframe: Airframe, own: PlantParams
 ) -> Path:
     """Copy ``root/model`` under ``dest/aircraft`` with the load-time fields of ``params``
     written into it; returns the copy's aircraft root. Only the values the fields name change:
     empty weight, tank contents and capacity (``mass_scale``), ``<ixx>``/``<iyy>``/``<izz>``,
     the servo's ``<delay>``, the coefficients of its second-order filter (A.1) and its dead zone
-    (``<deadband_width>``, twice the half-width)."""
+    (``<deadband_width>``, twice the half-width); a servo field is written where it differs from
+    ``own``, the model's own record (``airframe.own_plant()``)."""
     out = dest / "aircraft"
     shutil.copytree(root / model, out / model)
     f = out / model / f"{model}.xml"
     text = f.read_text(encoding="utf-8")
-    if airframe is not None and airframe.added_servo is not None:
+    if airframe.added_servo is not None:
         text = add_servo_system(text, out / model, airframe)
     num = r"([-+0-9.eE]+)"
     if params.mass_scale != 1.0:
@@ -224,7 +225,7 @@ def write_model_copy(
                 text, rf"(<{axis} unit=\"KG\*M2\">\s*){num}(\s*</{axis}>)", factor, axis
             )
     f.write_text(text, encoding="utf-8")
-    nominal = airframe.own_plant() if airframe is not None else AIRCRAFT_MODEL
+    nominal = own
     for sysfile in (out / model / "systems").glob("*.xml"):
         text = sysfile.read_text(encoding="utf-8")
         if "<second_order_filter" not in text:
@@ -457,7 +458,8 @@ class Plant:
         self.own_params = self.airframe.own_plant()
         """The plant-uncertainty record of the model's files as they are: only the fields of
         :attr:`params` that differ from it are written into the model."""
-        self._changed = self.params.changed(self.own_params)
+        self.changed = self.params.changed(self.own_params)
+        """The fields of :attr:`params` that differ from :attr:`own_params` (name -> value)."""
         self.servo_dead_zone_rad = self.params.servo_dead_zone_rad
         """Half-width of the servo dead zone (rad): the trim commands through its inverse (the
         airframe's ``servo.dead_zone_deg`` unless ``plant.servo_dead_zone_deg`` sets another)."""
@@ -465,7 +467,9 @@ class Plant:
         self._shaper: ServoCommandShaper | None = None
         if self.params.servo_resolution_rad > 0.0 or self.params.servo_backlash_rad > 0.0:
             self._shaper = ServoCommandShaper(
-                self.params.servo_resolution_rad, self.params.servo_backlash_rad
+                self.params.servo_resolution_rad,
+                self.params.servo_backlash_rad,
+                self.airframe.throttle_span_rad,
             )
             self._shape = self._shaper.shape
             # the flight's commands go through the resolution and the play; the trim's
@@ -516,12 +520,17 @@ class Plant:
         load-time fields of ``params`` and the sidecar's added servo written into it (kept
         in ``self._copy`` for the plant's lifetime)."""
         self._copy: tempfile.TemporaryDirectory[str] | None = None
-        changed = _LOAD_TIME_FIELDS & set(self._changed)
+        changed = _LOAD_TIME_FIELDS & set(self.changed)
         if not changed and self.airframe.added_servo is None:
             return self.aircraft_root
         self._copy = tempfile.TemporaryDirectory(prefix="yak54sim-model-")
         return write_model_copy(
-            self.aircraft_root, self.model, self.params, Path(self._copy.name), self.airframe
+            self.aircraft_root,
+            self.model,
+            self.params,
+            Path(self._copy.name),
+            self.airframe,
+            self.own_params,
         )
 
     def _read_model_figures(self) -> None:
@@ -587,7 +596,7 @@ class Plant:
         constants once at load: ``mass_scale`` (empty weight and fuel), ``ixx/iyy/izz_scale``,
         ``servo_delay_s`` and ``servo_bandwidth_scale`` (natural frequency of (A.1): c3 = c6 =
         729 k^2, c5 = 48 k) are written into a copy of the model (:func:`write_model_copy`)."""
-        changed = self._changed
+        changed = self.changed
         for name, prop in _RUNTIME_PROPERTIES.items():
             if name in changed:
                 self._node(prop).set_double_value(float(changed[name]))

@@ -156,8 +156,6 @@ AIRFRAME_FIELDS = ("cy0", "servo_delay_s", "servo_dead_zone_rad", "servo_resolut
 """The fields whose value belongs to an airframe: a scenario's ``plant.*`` key of each defaults
 to ``null``, the flown airframe's value (``Airframe.default_plant``: its sidecar's ``plant:``,
 else its model's own); the dataclass defaults above are the YAK-54's."""
-SCALE_FIELDS = tuple(f.name for f in fields(PlantParams) if f.name.endswith("_scale"))
-"""The factor fields (1.0: the model's own value)."""
 
 
 AIRCRAFT_MODEL = PlantParams(

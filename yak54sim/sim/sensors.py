@@ -511,13 +511,7 @@ class GaussMarkovAhrs(Ahrs):
     def consume(self) -> None:
         """Take the next error row without measuring (the Gauss-Markov state still moves, as in
         :meth:`measure`)."""
-        i = self._row
-        block = self._block
-        if i >= len(block):
-            block = self._new_block()
-            i = 0
-        self._row = i + 1
-        row = block[i]
+        row = self._next_row()
         a = self._gm_a
         gm = self.gm
         gm[0] = a * gm[0] + row[9]

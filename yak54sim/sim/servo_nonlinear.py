@@ -30,16 +30,24 @@ from yak54sim.sim.plant_model import THROTTLE_SERVO_SPAN_RAD
 
 class ServoCommandShaper:
     """Resolution (``step_rad``, 0: none) and backlash (``backlash_rad``, the play's full width,
-    0: none) on the four servo commands (aileron, elevator, rudder in rad; throttle 0..1)."""
+    0: none) on the four servo commands (aileron, elevator, rudder in rad; throttle 0..1, whose
+    servo spans ``throttle_span_rad``: the airframe's, default the YAK-54's 100 deg)."""
 
-    def __init__(self, step_rad: float, backlash_rad: float) -> None:
+    def __init__(
+        self,
+        step_rad: float,
+        backlash_rad: float,
+        throttle_span_rad: float = THROTTLE_SERVO_SPAN_RAD,
+    ) -> None:
         if not (math.isfinite(step_rad) and step_rad >= 0.0):
             raise ValueError(f"servo resolution {step_rad!r} rad: must be >= 0")
         if not (math.isfinite(backlash_rad) and backlash_rad >= 0.0):
             raise ValueError(f"servo backlash {backlash_rad!r} rad: must be >= 0")
         self.step_rad = float(step_rad)
         self.half_play_rad = 0.5 * float(backlash_rad)
-        self._throttle_step = self.step_rad / THROTTLE_SERVO_SPAN_RAD
+        if not (math.isfinite(throttle_span_rad) and throttle_span_rad > 0.0):
+            raise ValueError(f"throttle servo span {throttle_span_rad!r} rad: must be > 0")
+        self._throttle_step = self.step_rad / float(throttle_span_rad)
         self._held: tuple[float, float, float] | None = None
         """The play operator's outputs (aileron, elevator, rudder); None before the first
         command."""
