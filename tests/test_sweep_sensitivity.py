@@ -64,8 +64,8 @@ def test_the_sobol_estimate_converges_to_the_printed_ishigami_indices():
     problem = {"base": n_base, **samplers.saltelli_problem(KEYS)}
     (s,) = sensitivity.saltelli_indices(res, ROLE, ["base"], problem)
     for k in KEYS:
-        assert s.first[k].value == pytest.approx(PRINTED_S1[k], abs=1e-3), k
-        assert s.total[k].value == pytest.approx(PRINTED_ST[k], abs=1e-3), k
+        assert s.first[k].value == pytest.approx(PRINTED_S1[k], abs=5e-4), k
+        assert s.total[k].value == pytest.approx(PRINTED_ST[k], abs=5e-4), k
         assert S1[k] == pytest.approx(PRINTED_S1[k], abs=5e-5)
         assert ST[k] == pytest.approx(PRINTED_ST[k], abs=5e-5)
 

@@ -397,9 +397,8 @@ def _shift_bar(ax, y: float, c: Any, left: float, right: float) -> None:
     def clip(x: float) -> float:
         return min(max(x, left), right)
 
-    m = c.margin
     beyond = bool(c.ahead())
-    inside = math.isfinite(s.low) and math.isfinite(s.high) and -m <= s.low and s.high <= m
+    inside = c.equal()
     color = "C0" if beyond else "C2" if inside else "k"
     lo = clip(s.low) if not math.isnan(s.low) else clip(s.value)
     hi = clip(s.high) if not math.isnan(s.high) else clip(s.value)
