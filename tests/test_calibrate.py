@@ -127,3 +127,41 @@ def test_calibrate_bad_input_exits_2(capsys):
     with pytest.raises(SystemExit) as e:
         main(["--models", "tail"])
     assert e.value.code == 2
+
+
+def test_adopt_writes_an_unidentified_parameter_as_held_not_chosen(tmp_path, monkeypatch):
+    """The GPS drift the fit cannot identify is held at its documented 1.7 m by ``choose``:
+    plant.json says so (``held``, not ``chosen``), every run still flies it, and the report's
+    plant line names it as held instead of fitted."""
+    from types import SimpleNamespace
+
+    from yak54sim.analysis.report import Report
+    from yak54sim.reproduce import findings, plant_choice, report
+
+    key = "sensors.gps.drift_std_m"
+    pts = [
+        calibration.Point({"plant.cy0": c, key: g}, [], cost, 0, 0)
+        for c, g, cost in ((0.0, 1.0, 9.0), (0.0, 1.7, 9.1), (-0.008, 1.0, 2.0), (-0.008, 1.7, 2.1))
+    ]
+    plant = tmp_path / "plant.json"
+    monkeypatch.setattr(calibration, "plant_path", lambda: plant)
+    monkeypatch.setattr(plant_choice, "plant_path", lambda: plant)
+    fixed = {"plant.mass_scale": 1.0}
+    calibration.adopt(
+        ["ch3_sigma_p_small"], calibration.choose(pts), "c", (1, 2), fixed, calibration.held(pts)
+    )
+    doc = json.loads(plant.read_text(encoding="utf-8"))
+    assert doc["chosen"] == {"plant.cy0": -0.008}
+    assert doc["held"] == {key: 1.7} and doc["fixed"] == fixed
+    assert plant_choice.chosen_changes() == (
+        ("plant.cy0", -0.008),
+        ("plant.mass_scale", 1.0),
+        (key, 1.7),
+    )
+    flown = findings._plant()
+    assert flown.fixed == ("plant.mass_scale",) and flown.held == (key,)
+    rep = Report("t")
+    report._calibration_header(rep, SimpleNamespace(plant=flown), {})
+    text = rep.markdown()
+    assert "held at their documented values, not fitted: plant.mass_scale;" in text
+    assert f"not identified by the training set, so held at their documented values: {key}" in text

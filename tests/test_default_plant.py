@@ -6,6 +6,7 @@ change, in the plain and the compiled build alike)."""
 from __future__ import annotations
 
 import hashlib
+import re
 
 import pytest
 
@@ -57,3 +58,43 @@ def test_every_thesis_scenario_flies_the_reproductions_plant_by_default(_registr
     assert plant_choice.chosen_changes()  # a calibration is adopted
     for path in sorted(SCENARIO_DIR.glob("*.yaml")):
         assert single.differences(load_scenario(path)) == [], path.name
+
+
+# Each figure the error-budget table states for a part, against the default scenario's value of
+# the key it describes: the words are written by hand (with their sources), so this is what
+# keeps them equal to the model's defaults.
+BUDGET_FIGURES = {
+    "AHRS static bias": (("sensors.ahrs.attitude_bias_std_deg", 0.5),),
+    "AHRS coloured error": (("sensors.ahrs.gm_tau_s", 20.0),),
+    "AHRS white noise": (
+        ("sensors.ahrs.gm_noise_std_deg", 0.05),
+        ("sensors.ahrs.rate_noise_std_dps", 1.5),
+        ("sensors.ahrs.velocity_noise_std_mps", 0.1),
+    ),
+    "GPS correlated error": (("sensors.gps.drift_tau_s", 60.0),),
+    "GPS white noise": (
+        ("sensors.gps.position_noise_std_m", 0.5),
+        ("sensors.gps.velocity_noise_std_mps", 0.1),
+    ),
+    "GPS latency": (("sensors.gps.latency_s", 0.1),),
+    "turbulence": (("wind.turbulence.severity", "light"),),
+    "servo dead zone": (("plant.servo_dead_zone_deg", 0.1),),
+    "command resolution": (("plant.servo_resolution_deg", 0.1),),
+}
+
+
+def test_the_error_budgets_stated_figures_are_the_models_defaults():
+    from yak54sim.reproduce.experiments import EXPERIMENTS
+    from yak54sim.reproduce.single import differs_from
+    from yak54sim.sim.scenario import load_scenario
+
+    exp = next(e for e in EXPERIMENTS if e.key == budget.EXPERIMENT)
+    scenario = load_scenario(exp.runs["main"].path)
+    named = {s.name: s for s in budget.SOURCES}
+    assert set(BUDGET_FIGURES) <= set(named)
+    for name, figures in BUDGET_FIGURES.items():
+        for key, value in figures:
+            assert not differs_from(scenario, key, value), (name, key, value)
+            # the figure as a whole number in the words ("0.1" is not found in "0.15")
+            text = re.escape(f"{value:g}" if isinstance(value, float) else value)
+            assert re.search(rf"(?<![\w.]){text}(?![\w]|\.\d)", named[name].what), (name, value)

@@ -425,3 +425,23 @@ def test_report_sections_of_the_studies_without_runs(tmp_path):
     full.write(tmp_path)
     back = read_findings(tmp_path)
     assert dumps(back) == dumps(f) and report.document(back, {}).markdown() == md
+
+
+def test_mirror_goal_line_counts_the_laws_and_winds_that_meet_it_per_plant():
+    """5 seeds: 4 within 5 s is 80 % (meets the goal), 3 is not; a plant flown at one seed is
+    left out of the line (no share over seeds)."""
+    from yak54sim.reproduce import report
+
+    seeds = (1, 2, 3, 4, 5)
+    near, far = (10.0, 10.0, 10.0, 10.0, 30.0), (10.0, 10.0, 10.0, 30.0, 30.0)
+    ok = [10.0] * 5
+    ags = [
+        studies.MirrorAgreement("A", "sigma_p", 0.0, seeds, near, tuple(ok)),
+        studies.MirrorAgreement("A", "sigma_c", 4.0, seeds, far, tuple(ok)),
+        studies.MirrorAgreement("B", "sigma_p", 0.0, seeds, near, tuple(ok)),
+        studies.MirrorAgreement("C", "sigma_p", 0.0, (1,), (10.0,), (30.0,)),
+    ]
+    text = report._mirror_goal_text(ags)
+    assert "A: 1 of 2 (missed: sigma_c 4 m/s along the leg); B: 1 of 1." in text
+    assert "C:" not in text
+    assert report._mirror_goal_text(ags[3:]) == ""  # one seed only: no line

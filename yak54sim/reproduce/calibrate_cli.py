@@ -300,7 +300,9 @@ def _calibrate_into(
     folder.commit(jsonable({"status": status, **doc, "crashed": crashed}))
     path = None
     if args.adopt and status == "completed":
-        path = calibration.adopt(training, best, _command(args, "--adopt"), seed_list, fixed)
+        path = calibration.adopt(
+            training, best, _command(args, "--adopt"), seed_list, fixed, doc["held"]
+        )
     return {
         "status": status,
         "points": len(points),

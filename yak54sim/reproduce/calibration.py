@@ -135,15 +135,12 @@ def _figures_at(exp, roles_at: Callable[[int], dict], flown, seed_list: Sequence
 def _residual_row(experiment: str, f: SeedFigure) -> dict[str, Any]:
     """One training figure's residual (of its median over the seeds), as calibration.json
     holds it; ``ours`` None for a figure never produced."""
-    ours = f.median
-    if isinstance(ours, float) and not math.isfinite(ours):
-        ours = None
     return {
         "experiment": experiment,
         "figure": f.what,
         "thesis": f.claim.text,
         "class": f.strength,
-        "ours": ours,
+        "ours": bands.plain(f.median),
         "verdict": f.verdict,
         "residual_bands": residual(f.claim, f.median),
     }
@@ -418,22 +415,28 @@ def adopt(
     command: str,
     seed_list: Sequence[int] = (1,),
     fixed: dict[str, Any] | None = None,
+    unidentified: dict[str, Any] | None = None,
 ) -> Path:
     """Write the chosen plant and error budget into scenarios/thesis/plant.json (the
     reproduction's plant), through a temporary sibling and a rename (a full disk leaves the
-    earlier file whole)."""
+    earlier file whole). ``unidentified`` (:func:`held` of the points) are free parameters the
+    training set does not identify: written under ``held``, not among the ``chosen`` values,
+    since :func:`choose` kept them at their documented values instead of fitting them."""
     from yak54sim.runfolder import atomic_write_text
 
     path = plant_path()
+    keep = dict(unidentified or {})
     doc = {
         "comment": "The plant and error budget every thesis experiment flies in `yak54sim "
         "reproduce`, fitted on the training set over the seeds by the command below "
         "(yak54sim/reproduce/calibration.py); 'fixed' are held at their documented values; "
-        "the other experiments are predictions.",
+        "'held' are free in the fit but not identified by the training set, so held at their "
+        "documented values too; the other experiments are predictions.",
         "command": command,
         "training": list(training),
         "seeds": list(seed_list),
-        "chosen": best.values,
+        "chosen": {k: v for k, v in best.values.items() if k not in keep},
+        "held": keep,
         "fixed": dict(fixed or {}),
         "cost_bands2": round(best.cost, 4),
     }

@@ -152,6 +152,9 @@ class PlantFlown:
     """The seeds the fit is the median over."""
     fixed: tuple[str, ...] = ()
     """The keys held at their documented values, not fitted."""
+    held: tuple[str, ...] = ()
+    """The keys free in the fit but not identified by the training set (a flat cost profile),
+    so held at their documented values."""
     off_default: tuple[str, ...] = ()
     """The chosen values that are not the scenarios' defaults (empty: the chosen plant is
     the default of the model and of every scenario, issue 23)."""
@@ -517,7 +520,9 @@ class ReproduceFindings:
     OUT/findings.json)."""
 
     KIND: ClassVar[str] = "reproduce"
-    SCHEMA_VERSION: ClassVar[int] = 1
+    # 2 (issue 23): a row's ``ours`` is the median over the seeds, where version 1 held the
+    # figure of seed 1 alone (same field, another meaning).
+    SCHEMA_VERSION: ClassVar[int] = 2
 
     headline: HeadlineCounts
     """The counts."""
@@ -631,6 +636,7 @@ def _plant() -> PlantFlown | None:
         cost_bands2=float(doc.get("cost_bands2", math.nan)),
         seeds=tuple(int(x) for x in doc.get("seeds", [1])),
         fixed=tuple(sorted(doc.get("fixed", {}))),
+        held=tuple(sorted(doc.get("held", {}))),
         off_default=tuple(k for k, v in plant_choice.chosen_changes() if differs_from(base, k, v)),
     )
 
@@ -839,8 +845,9 @@ def _mirror(mirror: list[studies.MirrorFigures], first_seed: int) -> MirrorStudy
             if r is None or lft is None:
                 continue
             d = abs(r.capture_s - lft.capture_s)
-            ok = math.isfinite(d) and d <= studies.MIRROR_DIFF_S
-            pairs.append(MirrorPair(plant, law, studies.MIRROR_LAWS[law], r, lft, d, ok))
+            pairs.append(
+                MirrorPair(plant, law, studies.MIRROR_LAWS[law], r, lft, d, studies.agree(d))
+            )
     return MirrorStudy(
         plant_choice.chosen_text(),
         tuple(trim),

@@ -37,10 +37,11 @@ def scenario_key(name: str) -> str:
 
 def chosen_changes() -> tuple[tuple[str, Any], ...]:
     """The chosen plant and error budget as scenario changes (key, value), applied to every
-    run: the fitted values (``chosen``) and the ones fixed at their documented values
-    (``fixed``)."""
+    run: the fitted values (``chosen``) and the ones at their documented values, fixed in the
+    fit (``fixed``) or free but not identified by the training set (``held``)."""
     doc = load_chosen()
     values = {scenario_key(k): v for k, v in doc.get("fixed", {}).items()}
+    values.update({scenario_key(k): v for k, v in doc.get("held", {}).items()})
     values.update({scenario_key(k): v for k, v in doc.get("chosen", {}).items()})
     return tuple(sorted(values.items()))
 

@@ -198,6 +198,12 @@ def _calibration_header(rep: Report, f: ReproduceFindings, pngs: Mapping[str, by
             if p.fixed
             else ""
         )
+        + (
+            "; free in the fit but not identified by the training set, so held at their "
+            f"documented values: {', '.join(p.held)}"
+            if p.held
+            else ""
+        )
         + "; the fit, its residuals and every free parameter's cost profile: "
         "docs/calibration.md; scenarios/thesis/plant.json holds the values). Every other "
         f"experiment is a prediction. {alone}"
@@ -786,13 +792,18 @@ def _sensors(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> No
     )
 
 
+def _wind_name(wind_mps: float) -> str:
+    """The mirrored legs' name of a wind (``calm``, ``4 m/s along the leg``)."""
+    return next((k for k, v in studies.MIRROR_WINDS.items() if v == wind_mps), "")
+
+
 def _agreement_rows(agreements: Sequence[studies.MirrorAgreement]) -> list[list[Any]]:
     """The mirrored-capture table's rows: per plant, law and wind, medians over the seeds."""
     rows = []
     for ag in agreements:
         d = [x for x in ag.differences if math.isfinite(x)]
         own = [x for x in ag.own_differences if math.isfinite(x)]
-        wind = next((k for k, v in studies.MIRROR_WINDS.items() if v == ag.wind_mps), "")
+        wind = _wind_name(ag.wind_mps)
         never = len(ag.differences) - len(d)
         rows.append(
             [
@@ -814,6 +825,30 @@ def _agreement_rows(agreements: Sequence[studies.MirrorAgreement]) -> list[list[
     return rows
 
 
+def _mirror_goal_text(agreements: Sequence[studies.MirrorAgreement]) -> str:
+    """Per plant flown at more than one seed, how many (law, wind) pairs meet the mirror goal
+    (within the tolerance at >= ROBUST_SHARE of the seeds), and which miss it; "" when no plant
+    was flown at more than one seed."""
+    plants: dict[str, list[studies.MirrorAgreement]] = {}
+    for ag in agreements:
+        if len(ag.seeds) > 1:
+            plants.setdefault(ag.plant, []).append(ag)
+    parts = []
+    for plant, ags in plants.items():
+        miss = [f"{ag.law} {_wind_name(ag.wind_mps)}" for ag in ags if not ag.robust]
+        parts.append(
+            f"{plant}: {len(ags) - len(miss)} of {len(ags)}"
+            + (f" (missed: {', '.join(miss)})" if miss else "")
+        )
+    if not parts:
+        return ""
+    return (
+        f"Laws and winds whose mirrored captures agree within {studies.MIRROR_DIFF_S:g} s at "
+        f">= {seeds.ROBUST_SHARE * 100:g} % of the seeds (the goal asks it of every law in both "
+        f"winds), per plant flown at every seed: {'; '.join(parts)}."
+    )
+
+
 def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> None:
     m = f.mirror
     if m is None:
@@ -830,7 +865,11 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "yaw damper about that trim (how the aircraft is flown; `plant.fin_trim: rudder`) or "
         "with the rudder at neutral (`plant.fin_trim: neutral`), the chosen one "
         f"({m.chosen}), and the chosen one without its side force (plant.cy0 = 0, every "
-        "sensor error kept: whether the mirrored captures' asymmetry is the side force's). "
+        "sensor error kept: whether the mirrored captures' asymmetry is the side force's) or "
+        "with a smaller one (plant.cy0 = "
+        + ", and ".join(f"{c:g}" for c in studies.SMALLER_CY0)
+        + ", the calibration's next grid point, docs/calibration.md: how small the side force "
+        "must be for the captures to agree). "
         f"Capture: the true |y| below {metrics.CAPTURE_M:g} m for good; offset, bank and "
         "sideslip: medians of the true values from 10 s after capture to the end (y > 0 right "
         "of the leg)."
@@ -871,6 +910,9 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         ],
         rows,
     )
+    goal = _mirror_goal_text(m.agreements)
+    if goal:
+        rep.paragraph(goal)
     rep.paragraph(
         f"Why a steady offset y0 unbalances the {metrics.CAPTURE_M:g} m capture: a run that "
         "settles at y0 > 0 crosses +10 m, coming from the right, when it is 10 - y0 from its "
@@ -1039,12 +1081,6 @@ def build(res: Results, started: float | None = None) -> tuple[Report, Report]:
     return rep, committed_copy(rep)
 
 
-def _plain(value: Any) -> Any:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def experiment_rows(res: Results) -> list[dict[str, Any]]:
     """Every row as plain data (report's results.json): the median, the class, the verdicts and
     the figure at every seed."""
@@ -1058,10 +1094,10 @@ def experiment_rows(res: Results) -> list[dict[str, Any]]:
                     "class": f.strength,
                     "robust": f.robust,
                     "seeds": list(f.seeds),
-                    "per_seed": [_plain(v) for v in f.values],
+                    "per_seed": [bands.plain(v) for v in f.values],
                     "per_seed_verdicts": list(f.verdicts),
-                    "p5": _plain(f.p5),
-                    "p95": _plain(f.p95),
+                    "p5": bands.plain(f.p5),
+                    "p95": bands.plain(f.p95),
                 }
             out.append(
                 {
@@ -1070,7 +1106,7 @@ def experiment_rows(res: Results) -> list[dict[str, Any]]:
                     "figures": er.exp.figures,
                     "quantity": r.row.what,
                     "thesis": r.row.claim.text,
-                    "ours": _plain(r.ours),
+                    "ours": bands.plain(r.ours),
                     "unit": r.row.unit,
                     "detail": r.detail,
                     "verdict": r.verdict,

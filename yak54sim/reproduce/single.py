@@ -95,9 +95,7 @@ def thesis_figures(scenario: Any, path: Path | str, log: pd.DataFrame) -> dict[s
     for r in verdicts.evaluate(exp, {"main": log}):
         if r.verdict == bands.NOT_RUN:  # needs another role's run
             continue
-        ours = r.ours
-        if isinstance(ours, float) and not math.isfinite(ours):
-            ours = None
+        ours = bands.plain(r.ours)
         rows.append(
             {
                 "figure": r.row.what,

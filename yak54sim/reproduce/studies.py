@@ -388,6 +388,11 @@ def sensor_figures(
 
 MIRROR_LAWS: dict[str, str] = THESIS_PAIRS
 """Every sliding-mode law with its chapter's roll autopilot."""
+SMALLER_CY0 = (-0.002, -0.004)
+"""The smaller side forces the mirrored captures are also flown with (-0.004: the calibration's
+next grid point)."""
+SMALLER_SIDE_FORCES = tuple(f"chosen, Cy0 = {c:g}" for c in SMALLER_CY0)
+"""Their plants' names."""
 PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
     "before (force at the CG)": PLANT_BEFORE_CHANGES,
     "fin force, rudder trim": (
@@ -404,13 +409,16 @@ PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
     ),
     "chosen": (),
     "chosen without its side force": (("plant.cy0", 0.0),),
+    **{name: (("plant.cy0", c),) for name, c in zip(SMALLER_SIDE_FORCES, SMALLER_CY0, strict=True)},
 }
 """The plant before issue 18 (Cy0 = -0.013 at the CG, 10 kg, trimmed at zero sideslip with the
 rudder), the same Cy0 as a fin force at the fin arm of the model's rudder (0.933 m) trimmed as
 the aircraft flies it (rudder trim at zero sideslip, the yaw damper about it, issue 23) and with
 the rudder at neutral (issue 18's trim), and the calibrated plant every experiment flies (the
 reproduction's, scenarios/thesis/plant.json), and that plant with its calibrated Cy0 removed
-and every sensor error kept (is a mirrored capture's asymmetry the side force's?)."""
+and every sensor error kept (is a mirrored capture's asymmetry the side force's?), or with a
+smaller side force (:data:`SMALLER_CY0`: how small it must be for the mirrored captures to
+agree)."""
 CHOSEN = "chosen"
 NO_SIDE_FORCE = "chosen without its side force"
 BEFORE = "before (force at the CG)"
@@ -420,6 +428,14 @@ MIRROR_WINDS: dict[str, float] = {"calm": 0.0, "4 m/s along the leg": 4.0}
 """The mirrored legs' winds (m/s, from the north: along the northbound leg)."""
 MIRROR_DIFF_S = 5.0
 """Mirrored captures agree when they differ by at most this (s)."""
+
+
+def agree(difference_s: float) -> bool:
+    """Two mirrored captures that differ by ``difference_s`` agree: both happened (finite) and
+    within :data:`MIRROR_DIFF_S`."""
+    return math.isfinite(difference_s) and difference_s <= MIRROR_DIFF_S
+
+
 MIRROR_BASE: tuple[tuple[str, Any], ...] = (
     ("duration_s", 90.0),
     ("wind.from_deg", 0.0),
@@ -461,8 +477,8 @@ MirrorKey = tuple[str, str, str, float, float, int]
 def mirror_specs(seed_list: tuple[int, ...] = (1,)) -> list[tuple[MirrorKey, RunSpec]]:
     """The side-force study's runs: the straight-leg trims (sigma_p from the right at 28, 33
     and 38 m/s, 4 m/s wind, seed 1, every plant), and the mirrored captures (every law, both
-    sides, calm and 4 m/s along the leg) on the chosen plant and on it without its side force
-    at every seed, and on the plant before calibration at seed 1."""
+    sides, calm and 4 m/s along the leg) on the chosen plant, on it without its side force and
+    with the smaller ones at every seed, and on the plant before calibration at seed 1."""
     first = seed_list[0]
     out: list[tuple[MirrorKey, RunSpec]] = []
     for plant in PLANTS:
@@ -470,7 +486,8 @@ def mirror_specs(seed_list: tuple[int, ...] = (1,)) -> list[tuple[MirrorKey, Run
             key: MirrorKey = (plant, "sigma_p", "right", v, 4.0, first)
             out.append((key, mirror_spec(plant, "sigma_p", "right", v, 4.0, first)))
     listed = {k for k, _ in out}
-    for plant, seeds_of in ((CHOSEN, seed_list), (NO_SIDE_FORCE, seed_list), (BEFORE, (first,))):
+    every_seed = [(p, seed_list) for p in (CHOSEN, NO_SIDE_FORCE, *SMALLER_SIDE_FORCES)]
+    for plant, seeds_of in (*every_seed, (BEFORE, (first,))):
         for law in MIRROR_LAWS:
             for side in ("right", "left"):
                 for w in MIRROR_WINDS.values():
@@ -571,12 +588,12 @@ class MirrorAgreement:
     @property
     def within(self) -> int:
         """Seeds whose captures differ by at most MIRROR_DIFF_S."""
-        return sum(math.isfinite(d) and d <= MIRROR_DIFF_S for d in self.differences)
+        return sum(agree(d) for d in self.differences)
 
     @property
     def own_within(self) -> int:
         """Seeds whose own-offset captures differ by at most MIRROR_DIFF_S."""
-        return sum(math.isfinite(d) and d <= MIRROR_DIFF_S for d in self.own_differences)
+        return sum(agree(d) for d in self.own_differences)
 
     @property
     def robust(self) -> bool:
