@@ -57,10 +57,23 @@ class SimFlight:
     """t_s at which the landing sequence became current."""
 
 
+WGS84_A_M = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+"""WGS-84's semi-major axis (m) and flattening, written here apart from the importer's."""
+
+
 def _latlon(n: float, e: float) -> tuple[float, float]:
-    lat = HOME[0] + math.degrees(n / 6378137.0)
-    lon = HOME[1] + math.degrees(e / (6378137.0 * math.cos(math.radians(HOME[0]))))
-    return lat, lon
+    """The position ``n`` m north and ``e`` m east of home on the WGS-84 ellipsoid's tangent
+    plane at home: over the meridian radius M = a (1 - e^2) / (1 - e^2 sin^2 lat)^1.5 and the
+    prime-vertical radius N = a / sqrt(1 - e^2 sin^2 lat), the importer's convention (heights
+    about the ellipsoid left out), so the importer gets back the metres written here (a sphere
+    of radius a put the circuit's corners up to 1.3 m off)."""
+    e2 = WGS84_F * (2.0 - WGS84_F)
+    lat0 = math.radians(HOME[0])
+    w = 1.0 - e2 * math.sin(lat0) ** 2
+    m = WGS84_A_M * (1.0 - e2) / w**1.5
+    prime = WGS84_A_M / math.sqrt(w)
+    return HOME[0] + math.degrees(n / m), HOME[1] + math.degrees(e / (prime * math.cos(lat0)))
 
 
 def mission_items() -> list[tuple[int, int, tuple[float, ...], float, float, float]]:

@@ -120,8 +120,9 @@ def test_the_draft_scenario_is_the_circuit_and_loads(flight):
     s = load_scenario(draft)
     w = s.mission_spec.waypoints
     assert w.closed  # the DO_JUMP back to item 1
-    # items 1-4, m from home, begun on the leg 4 -> 1 the flight was on at its start
-    assert np.allclose(w.points_ne_m, np.roll(CIRCUIT_NE_M, 1, axis=0), atol=2.0)
+    # items 1-4, m from home, begun on the leg 4 -> 1 the flight was on at its start: the
+    # draft writes metres to 0.1 m (mission.py), the log's positions are 1e-7 deg (1.1 cm)
+    assert np.allclose(w.points_ne_m, np.roll(CIRCUIT_NE_M, 1, axis=0), rtol=0.0, atol=0.06)
     assert "the draft begins on the leg to item 1" in draft.read_text()
     assert s.initial.home_alt_msl_m == pytest.approx(side.home.alt_msl_m)
     assert s.references()[0] == pytest.approx(START_HEIGHT_M)
