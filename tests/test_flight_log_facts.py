@@ -68,6 +68,29 @@ def test_the_draft_scenario_against_pymavlinks_mission_read(quad):
     assert "navigation targets" in (out.parent / side.scenario).read_text()
 
 
+def _airborne_distance_m(t_start_s: float, t_end_s: float) -> float:
+    """The horizontal distance between consecutive 3-D GPS_RAW_INT fixes (read by pymavlink)
+    whose times (time_usec, from the first ATTITUDE's time_boot_ms: the rows' t_s) both lie in
+    [t_start_s, t_end_s], on the WGS-84 tangent plane at the first fix (written here apart from
+    the importer's geo): 1306.14 m from the lift-off to the end. The summary's 1306.0 m is
+    measured 0.14 m shorter: its rows (ATTITUDE's times, 145 in the window) hold 135 distinct
+    fixes of these 151, and a fix skipped between two rows cuts its corner; the summary rounds
+    to 0.1 m. Hence 0.2 m (the old 5 % of mavflighttime's figure was 67 m)."""
+    t0 = _vehicle_messages("ATTITUDE")[0].time_boot_ms * 1e-3
+    fixes = [m for m in _vehicle_messages("GPS_RAW_INT") if m.fix_type >= 3]
+    t = np.array([m.time_usec * 1e-6 - t0 for m in fixes])
+    lat = np.radians([m.lat * 1e-7 for m in fixes])
+    lon = np.radians([m.lon * 1e-7 for m in fixes])
+    a, f = 6378137.0, 1.0 / 298.257223563
+    e2 = f * (2.0 - f)
+    w = 1.0 - e2 * math.sin(lat[0]) ** 2
+    north = (lat - lat[0]) * a * (1.0 - e2) / w**1.5
+    east = (lon - lon[0]) * a / math.sqrt(w) * math.cos(lat[0])
+    step = np.hypot(np.diff(north), np.diff(east))
+    both = (t[:-1] >= t_start_s) & (t[1:] <= t_end_s)
+    return float(np.sum(step[both]))
+
+
 def test_the_summary_parameters_events_flight_time_distance(quad):
     _, side = quad
     s = side.summary
@@ -83,9 +106,10 @@ def test_the_summary_parameters_events_flight_time_distance(quad):
     assert [e.text for e in s.events if e.kind == "land detector"] == ["took off"]
     assert [e.text for e in s.events if e.kind == "armed"] == ["armed"]
     # airborne from the VTOL lift-off at 512.3 s to the end at 589.0 s (the land detector);
-    # mavflighttime counts 63 s and 1341 m above 3 m/s ground speed on the receive clock
+    # mavflighttime counts 63 s and 1341 m above 3 m/s ground speed on the receive clock, its
+    # own definition; ours (the module's text) is held to the fixes themselves below
     assert s.flight_time_s == pytest.approx(589.0 - 512.3, abs=0.1)
-    assert s.distance_m == pytest.approx(1341.4, rel=0.05)
+    assert s.distance_m == pytest.approx(_airborne_distance_m(512.3, 589.0), abs=0.2)
     assert s.message_rates["ATTITUDE"].count == 1088 and s.takeoffs == 1
 
 
