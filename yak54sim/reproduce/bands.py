@@ -47,7 +47,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 TIME_REL = 0.30
 """Convergence times: relative band (30 % of the thesis's figure)."""
@@ -119,14 +118,6 @@ class Claim:
             raise ValueError(f"unknown claim kind {self.kind!r}; known: {KINDS}")
         if self.kind == "range" and not self.low <= self.value:
             raise ValueError(f"range claim needs low <= value, got {self.low}..{self.value}")
-
-
-def plain(value: Any) -> Any:
-    """A figure as the JSON records hold it: None for a float that is not finite (a figure
-    never produced), else the value."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def band(quantity: str, value: float, old_band: bool = False) -> float:

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from yak54sim.arguments import jsonable
 from yak54sim.reproduce import bands, budget
 from yak54sim.reproduce.plant_choice import plant_path
 from yak54sim.reproduce.seeds import SeedFigure
@@ -140,7 +141,7 @@ def _residual_row(experiment: str, f: SeedFigure) -> dict[str, Any]:
         "figure": f.what,
         "thesis": f.claim.text,
         "class": f.strength,
-        "ours": bands.plain(f.median),
+        "ours": jsonable(f.median),
         "verdict": f.verdict,
         "residual_bands": residual(f.claim, f.median),
     }

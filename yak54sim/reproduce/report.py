@@ -27,6 +27,7 @@ import numpy as np
 
 from yak54sim.analysis.findings import FigureNote
 from yak54sim.analysis.report import Report, png_bytes
+from yak54sim.arguments import jsonable
 from yak54sim.reproduce import bands, figures, metrics, seeds, studies, verdicts
 from yak54sim.reproduce.experiments import CHAPTERS, RunSpec
 from yak54sim.reproduce.findings import (
@@ -1094,10 +1095,10 @@ def experiment_rows(res: Results) -> list[dict[str, Any]]:
                     "class": f.strength,
                     "robust": f.robust,
                     "seeds": list(f.seeds),
-                    "per_seed": [bands.plain(v) for v in f.values],
+                    "per_seed": jsonable(list(f.values)),
                     "per_seed_verdicts": list(f.verdicts),
-                    "p5": bands.plain(f.p5),
-                    "p95": bands.plain(f.p95),
+                    "p5": jsonable(f.p5),
+                    "p95": jsonable(f.p95),
                 }
             out.append(
                 {
@@ -1106,7 +1107,7 @@ def experiment_rows(res: Results) -> list[dict[str, Any]]:
                     "figures": er.exp.figures,
                     "quantity": r.row.what,
                     "thesis": r.row.claim.text,
-                    "ours": bands.plain(r.ours),
+                    "ours": jsonable(r.ours),
                     "unit": r.row.unit,
                     "detail": r.detail,
                     "verdict": r.verdict,

@@ -15,6 +15,7 @@ from typing import Any
 
 import pandas as pd
 
+from yak54sim.arguments import jsonable
 from yak54sim.reproduce import bands, plant_choice, verdicts
 from yak54sim.reproduce.experiments import EXPERIMENTS, SCENARIO_DIR, Experiment
 
@@ -95,7 +96,7 @@ def thesis_figures(scenario: Any, path: Path | str, log: pd.DataFrame) -> dict[s
     for r in verdicts.evaluate(exp, {"main": log}):
         if r.verdict == bands.NOT_RUN:  # needs another role's run
             continue
-        ours = bands.plain(r.ours)
+        ours = jsonable(r.ours)
         rows.append(
             {
                 "figure": r.row.what,
