@@ -18,7 +18,7 @@ DEG = math.pi / 180.0
 
 
 def test_resolution_rounds_to_the_step():
-    sh = ServoCommandShaper(0.1 * DEG, 0.0)
+    sh = ServoCommandShaper(0.1 * DEG, 0.0, THROTTLE_SERVO_SPAN_RAD)
     a, e, r, t = sh.shape(0.26 * DEG, -0.24 * DEG, 0.04 * DEG, 0.5 + 0.0013)
     assert a == pytest.approx(0.3 * DEG, abs=1e-15)
     assert e == pytest.approx(-0.2 * DEG, abs=1e-15)
@@ -48,7 +48,7 @@ def test_throttle_steps_are_the_airframes_servo_span():
 def test_play_holds_until_the_command_leaves_it():
     """Play of full width 1 deg: the output follows the command 0.5 deg behind, on the side it
     was pushed from, and holds while the command reverses inside the play."""
-    sh = ServoCommandShaper(0.0, 1.0 * DEG)
+    sh = ServoCommandShaper(0.0, 1.0 * DEG, THROTTLE_SERVO_SPAN_RAD)
     out = [sh.shape(u * DEG, 0.0, 0.0, 0.5)[0] / DEG for u in (0.0, 0.3, 1.0, 2.0, 1.8, 1.2, 0.5)]
     assert out == pytest.approx([0.0, 0.0, 0.5, 1.5, 1.5, 1.5, 1.0])
     sh.reset()
@@ -57,7 +57,7 @@ def test_play_holds_until_the_command_leaves_it():
 
 def test_shaper_refuses_a_negative_width():
     with pytest.raises(ValueError, match="backlash"):
-        ServoCommandShaper(0.0, -1.0)
+        ServoCommandShaper(0.0, -1.0, THROTTLE_SERVO_SPAN_RAD)
 
 
 def test_plant_shapes_flight_commands_not_the_trim():
@@ -121,7 +121,7 @@ def _reference_shape(
 def test_shape_is_the_definition_bit_for_bit(step, backlash, commands):
     """ServoCommandShaper.shape (written out per channel for the loop) gives the definition's
     commands exactly (float.hex: the sign of zero counts), command after command."""
-    sh = ServoCommandShaper(step, backlash)
+    sh = ServoCommandShaper(step, backlash, THROTTLE_SERVO_SPAN_RAD)
     held = None
     for u in commands:
         expected, held = _reference_shape(step, 0.5 * backlash, held, u)

@@ -198,14 +198,14 @@ def _set_element(text: str, pattern: str, value: float, what: str) -> str:
 
 
 def write_model_copy(
-    root: Path, model: str, params: PlantParams, dest: Path, airframe: Airframe, own: PlantParams
+    root: Path, model: str, params: PlantParams, dest: Path, airframe: Airframe
 ) -> Path:
     """Copy ``root/model`` under ``dest/aircraft`` with the load-time fields of ``params``
     written into it; returns the copy's aircraft root. Only the values the fields name change:
     empty weight, tank contents and capacity (``mass_scale``), ``<ixx>``/``<iyy>``/``<izz>``,
     the servo's ``<delay>``, the coefficients of its second-order filter (A.1) and its dead zone
     (``<deadband_width>``, twice the half-width); a servo field is written where it differs from
-    ``own``, the model's own record (``airframe.own_plant()``)."""
+    the model's own record (``airframe.own_plant()``)."""
     out = dest / "aircraft"
     shutil.copytree(root / model, out / model)
     f = out / model / f"{model}.xml"
@@ -225,7 +225,7 @@ def write_model_copy(
                 text, rf"(<{axis} unit=\"KG\*M2\">\s*){num}(\s*</{axis}>)", factor, axis
             )
     f.write_text(text, encoding="utf-8")
-    nominal = own
+    nominal = airframe.own_plant()
     for sysfile in (out / model / "systems").glob("*.xml"):
         text = sysfile.read_text(encoding="utf-8")
         if "<second_order_filter" not in text:
@@ -530,7 +530,6 @@ class Plant:
             self.params,
             Path(self._copy.name),
             self.airframe,
-            self.own_params,
         )
 
     def _read_model_figures(self) -> None:

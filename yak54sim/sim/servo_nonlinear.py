@@ -25,20 +25,13 @@ from __future__ import annotations
 
 import math
 
-from yak54sim.sim.plant_model import THROTTLE_SERVO_SPAN_RAD
-
 
 class ServoCommandShaper:
     """Resolution (``step_rad``, 0: none) and backlash (``backlash_rad``, the play's full width,
     0: none) on the four servo commands (aileron, elevator, rudder in rad; throttle 0..1, whose
-    servo spans ``throttle_span_rad``: the airframe's, default the YAK-54's 100 deg)."""
+    servo spans ``throttle_span_rad``: the airframe's, ``Airframe.throttle_span_rad``)."""
 
-    def __init__(
-        self,
-        step_rad: float,
-        backlash_rad: float,
-        throttle_span_rad: float = THROTTLE_SERVO_SPAN_RAD,
-    ) -> None:
+    def __init__(self, step_rad: float, backlash_rad: float, throttle_span_rad: float) -> None:
         if not (math.isfinite(step_rad) and step_rad >= 0.0):
             raise ValueError(f"servo resolution {step_rad!r} rad: must be >= 0")
         if not (math.isfinite(backlash_rad) and backlash_rad >= 0.0):
