@@ -62,17 +62,21 @@ WGS84_F = 1.0 / 298.257223563
 """WGS-84's semi-major axis (m) and flattening, written here apart from the importer's."""
 
 
+def wgs84_radii_m(lat_rad: float) -> tuple[float, float]:
+    """(meridian radius M = a (1 - e^2) / (1 - e^2 sin^2 lat)^1.5, prime-vertical radius
+    N = a / sqrt(1 - e^2 sin^2 lat)) at ``lat_rad``, m: the tests' own WGS-84 tangent plane."""
+    e2 = WGS84_F * (2.0 - WGS84_F)
+    w = 1.0 - e2 * math.sin(lat_rad) ** 2
+    return WGS84_A_M * (1.0 - e2) / w**1.5, WGS84_A_M / math.sqrt(w)
+
+
 def _latlon(n: float, e: float) -> tuple[float, float]:
     """The position ``n`` m north and ``e`` m east of home on the WGS-84 ellipsoid's tangent
-    plane at home: over the meridian radius M = a (1 - e^2) / (1 - e^2 sin^2 lat)^1.5 and the
-    prime-vertical radius N = a / sqrt(1 - e^2 sin^2 lat), the importer's convention (heights
-    about the ellipsoid left out), so the importer gets back the metres written here (a sphere
-    of radius a put the circuit's corners up to 1.3 m off)."""
-    e2 = WGS84_F * (2.0 - WGS84_F)
+    plane at home (:func:`wgs84_radii_m`), the importer's convention (heights about the
+    ellipsoid left out), so the importer gets back the metres written here (a sphere of radius
+    a put the circuit's corners up to 1.3 m off)."""
     lat0 = math.radians(HOME[0])
-    w = 1.0 - e2 * math.sin(lat0) ** 2
-    m = WGS84_A_M * (1.0 - e2) / w**1.5
-    prime = WGS84_A_M / math.sqrt(w)
+    m, prime = wgs84_radii_m(lat0)
     return HOME[0] + math.degrees(n / m), HOME[1] + math.degrees(e / (prime * math.cos(lat0)))
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from flight_sim_tlog import wgs84_radii_m
 
 from yak54sim.exit_codes import OK
 from yak54sim.flight import format as fmt
@@ -31,13 +32,13 @@ def quad(tmp_path_factory):
     return out, fmt.read_sidecar(out.with_suffix(".json"))
 
 
-def _vehicle_messages(kind: str) -> list:
+def _vehicle_messages(*kinds: str) -> list:
     from pymavlink import mavutil
 
     m = mavutil.mavlogfile(str(TLOG))
     out = []
     while (msg := m.recv_msg()) is not None:
-        if msg.get_type() == kind and msg.get_srcSystem() == 2:
+        if msg.get_type() in kinds and msg.get_srcSystem() == 2:
             out.append(msg)
     return out
 
@@ -51,7 +52,7 @@ def test_the_draft_scenario_against_pymavlinks_mission_read(quad):
     from yak54sim.sim.scenario import load_scenario
 
     out, side = quad
-    items = _vehicle_messages("MISSION_ITEM") + _vehicle_messages("MISSION_ITEM_INT")
+    items = _vehicle_messages("MISSION_ITEM", "MISSION_ITEM_INT")
     assert items == [] and side.mission is None  # as pymavlink's mavmission: 0 waypoints
     draft = load_scenario(out.parent / side.scenario)
     hand = yaml.safe_load(MISSION.read_text())["mission"]["waypoints"]["points_ne_m"]
@@ -71,21 +72,21 @@ def test_the_draft_scenario_against_pymavlinks_mission_read(quad):
 def _airborne_distance_m(t_start_s: float, t_end_s: float) -> float:
     """The horizontal distance between consecutive 3-D GPS_RAW_INT fixes (read by pymavlink)
     whose times (time_usec, from the first ATTITUDE's time_boot_ms: the rows' t_s) both lie in
-    [t_start_s, t_end_s], on the WGS-84 tangent plane at the first fix (written here apart from
-    the importer's geo): 1306.14 m from the lift-off to the end. The summary's 1306.0 m is
-    measured 0.14 m shorter: its rows (ATTITUDE's times, 145 in the window) hold 135 distinct
-    fixes of these 151, and a fix skipped between two rows cuts its corner; the summary rounds
-    to 0.1 m. Hence 0.2 m (the old 5 % of mavflighttime's figure was 67 m)."""
-    t0 = _vehicle_messages("ATTITUDE")[0].time_boot_ms * 1e-3
-    fixes = [m for m in _vehicle_messages("GPS_RAW_INT") if m.fix_type >= 3]
+    [t_start_s, t_end_s], on the WGS-84 tangent plane at the first fix (the tests' own,
+    ``flight_sim_tlog.wgs84_radii_m``, apart from the importer's geo): 1306.14 m from the
+    lift-off to the end. The summary's 1306.0 m is measured 0.14 m shorter: its rows
+    (ATTITUDE's times, 145 in the window) hold 135 distinct fixes of these 151, and a fix
+    skipped between two rows cuts its corner; the summary rounds to 0.1 m. Hence 0.2 m (the old
+    5 % of mavflighttime's figure was 67 m)."""
+    msgs = _vehicle_messages("ATTITUDE", "GPS_RAW_INT")
+    t0 = next(m for m in msgs if m.get_type() == "ATTITUDE").time_boot_ms * 1e-3
+    fixes = [m for m in msgs if m.get_type() == "GPS_RAW_INT" and m.fix_type >= 3]
     t = np.array([m.time_usec * 1e-6 - t0 for m in fixes])
     lat = np.radians([m.lat * 1e-7 for m in fixes])
     lon = np.radians([m.lon * 1e-7 for m in fixes])
-    a, f = 6378137.0, 1.0 / 298.257223563
-    e2 = f * (2.0 - f)
-    w = 1.0 - e2 * math.sin(lat[0]) ** 2
-    north = (lat - lat[0]) * a * (1.0 - e2) / w**1.5
-    east = (lon - lon[0]) * a / math.sqrt(w) * math.cos(lat[0])
+    m_radius, n_radius = wgs84_radii_m(lat[0])
+    north = (lat - lat[0]) * m_radius
+    east = (lon - lon[0]) * n_radius * math.cos(lat[0])
     step = np.hypot(np.diff(north), np.diff(east))
     both = (t[:-1] >= t_start_s) & (t[1:] <= t_end_s)
     return float(np.sum(step[both]))
