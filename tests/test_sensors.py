@@ -55,7 +55,7 @@ QUIET_AHRS = AhrsParams(
     **{
         f.name: 0.0
         for f in dataclasses.fields(AhrsParams)
-        if f.name not in ("rate_hz", "error_model", "gm_tau_s")
+        if f.name not in ("rate_hz", "error_model", "gm_tau_s", "turn_error_tau_s")
     }
 )
 QUIET_GPS = GpsParams(
@@ -428,3 +428,96 @@ def test_gauss_markov_measure_is_its_definition_bit_for_bit():
         expected += tuple(x + e for x, e in zip(v[3:], row[3:9], strict=True))
         assert [x.hex() for x in got] == [x.hex() for x in expected]
     assert ahrs.gm == [g0, g1]
+
+
+# ---- AHRS turn error (issue 23, docs/equations.md section 11) ------------------------------
+
+
+def _turn_ahrs(fraction: float, tau_s: float, model: str = "white", rng_seed: int = 3, **more):
+    params = dataclasses.replace(
+        QUIET_AHRS,
+        error_model=model,
+        turn_error_fraction=fraction,
+        turn_error_tau_s=tau_s,
+        **more,
+    )
+    return make_ahrs(params, np.random.default_rng(rng_seed), PHYSICS_HZ)
+
+
+@pytest.mark.parametrize("model", ["white", "gauss_markov"])
+def test_turn_error_steady_turn_then_roll_out_hand_worked(model):
+    """A held bank of 0.5 rad: the reading relaxes from phi to (1 - f) phi with tau, hand-worked
+    at t = tau: 0.5 - 0.4 x 0.5 x (1 - e^-1) = 0.37358 rad; after the roll-out the error decays
+    with tau: at t = tau later, e^-1 of the error left at the roll-out."""
+    f, tau = 0.4, 2.0
+    ahrs = _turn_ahrs(f, tau, model)
+    turn = Truth(phi_rad=0.5)
+    k_tau = int(tau * 100)  # AHRS samples in one tau (100 Hz), 2 physics steps each
+    readings = [ahrs.sample(2 * k, turn).phi_rad for k in range(k_tau + 1)]
+    assert readings[0] == 0.5  # a run starts trimmed level: no error at the first sample
+    assert readings[k_tau] == pytest.approx(0.5 - f * 0.5 * (1 - math.exp(-1)), abs=1e-12)
+    assert readings[k_tau] == pytest.approx(0.37358, abs=1e-5)
+    for k in range(k_tau + 1, 20 * k_tau):  # 20 tau: steady
+        steady = ahrs.sample(2 * k, turn).phi_rad
+    assert steady == pytest.approx((1 - f) * 0.5, abs=1e-9)
+    level = Truth(phi_rad=0.0)
+    left = ahrs.turn_error_rad
+    start = 20 * k_tau
+    for k in range(start, start + k_tau + 1):
+        after = ahrs.sample(2 * k, level).phi_rad
+    assert left == pytest.approx(-f * 0.5, abs=1e-9)
+    # the first level sample still steps the error with phi = 0: k_tau + 1 steps of a
+    assert after == pytest.approx(left * math.exp(-(k_tau + 1) / k_tau), abs=1e-12)
+
+
+def test_turn_error_is_odd_in_the_bank():
+    """A left turn reads the mirror of the right turn (the error is odd in phi), unlike a
+    side force or a bias."""
+    right, left = _turn_ahrs(0.3, 5.0), _turn_ahrs(0.3, 5.0)
+    for k in range(3000):
+        phi = 0.6 * math.sin(k / 300)
+        r = right.sample(2 * k, Truth(phi_rad=phi)).phi_rad
+        lft = left.sample(2 * k, Truth(phi_rad=-phi)).phi_rad
+        assert lft == -r
+
+
+def test_turn_error_holds_over_a_consumed_sample():
+    """A consumed sample (overwritten unread) holds the error; the next measured one steps it
+    by the time since the last: at a held bank, measuring every other sample gives the same
+    error as measuring every one."""
+    every, other = _turn_ahrs(0.5, 1.0), _turn_ahrs(0.5, 1.0)
+    turn = Truth(phi_rad=0.4)
+    for k in range(400):
+        a = every.sample(2 * k, turn).phi_rad
+        if k % 2:
+            other.consume()
+        else:
+            b = other.sample(2 * k, turn).phi_rad
+            assert b == pytest.approx(a, abs=1e-15)
+
+
+def test_turn_error_off_changes_nothing_and_draws_nothing():
+    """f = 0 (the default) reads as an AHRS without the turn error, whatever tau; with f > 0 and
+    every noise on, the reading differs from the f = 0 one by the hand-stepped turn error alone
+    (the same random numbers: the turn error draws none)."""
+    noisy = AhrsParams(error_model="gauss_markov")
+    assert noisy.turn_error_fraction == 0.0
+    plain = make_ahrs(noisy, np.random.default_rng(11), PHYSICS_HZ)
+    off = make_ahrs(
+        dataclasses.replace(noisy, turn_error_tau_s=3.0), np.random.default_rng(11), PHYSICS_HZ
+    )
+    on = make_ahrs(
+        dataclasses.replace(noisy, turn_error_fraction=0.25, turn_error_tau_s=3.0),
+        np.random.default_rng(11),
+        PHYSICS_HZ,
+    )
+    a = math.exp(-0.01 / 3.0)
+    e = 0.0
+    for k in range(600):
+        truth = Truth(phi_rad=0.3 + 0.2 * math.sin(k / 50))
+        m_plain, m_off, m_on = (s.sample(2 * k, truth) for s in (plain, off, on))
+        assert m_off == m_plain
+        if k:
+            e = a * e - (1 - a) * 0.25 * truth.phi_rad
+        assert m_on.phi_rad - m_plain.phi_rad == pytest.approx(e, abs=1e-12)
+        assert m_on.theta_rad == m_plain.theta_rad and m_on.p_radps == m_plain.p_radps

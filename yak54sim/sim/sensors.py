@@ -133,6 +133,25 @@ class AhrsParams:
         ge=0,
         le=10 * DEG,
     )
+    turn_error_fraction: float = param(
+        0.0,
+        "-",
+        "turn error: the fraction of the turn's centripetal acceleration the attitude filter's "
+        "vertical reference leaves uncompensated (0: none, the default; 1: a filter that takes "
+        "the apparent gravity for gravity). In a coordinated turn the roll it reads relaxes "
+        "towards (1 - fraction) of the true bank, with turn_error_tau_s, and the error decays "
+        "with the same time constant after the roll-out (docs/equations.md section 11)",
+        ge=0.0,
+        le=1.0,
+    )
+    turn_error_tau_s: float = param(
+        20.0,
+        "s",
+        "turn error: time constant of the attitude filter's vertical reference (its "
+        "accelerometer correction; 20 s, gm_tau_s's figure, of the order of a turn)",
+        ge=0.1,
+        le=1e4,
+    )
 
     def __post_init__(self) -> None:
         validate(self, "AHRS")
@@ -410,6 +429,25 @@ class Ahrs(_Sensor):
         self.bias = bias_std * rng.standard_normal(9)
         """Per-run constant bias (phi, theta, psi, p, q, r, vn, ve, vd) in SI units."""
         self._init_noise(rng, self.bias, self._noise_std)
+        self._turn_fraction = p.turn_error_fraction * s
+        self._turn_tau_steps = p.turn_error_tau_s * self.physics_hz
+        self._turn_step = -1
+        self.turn_error_rad = 0.0
+        """Current turn error on roll (rad): 0 until the first sample (trimmed level flight)."""
+
+    def _turn_error(self, step: int, phi: float) -> float:
+        """The roll error (rad) of the vertical reference in a turn at ``step``, true bank
+        ``phi`` (rad), held since the last sample measured (docs/equations.md section 11):
+        ``e <- a e - (1 - a) f phi``, ``a = exp(-(step - last) / (tau physics_hz))``, so that
+        in a steady coordinated turn the reading ``phi + e`` relaxes to ``(1 - f) phi``."""
+        last = self._turn_step
+        self._turn_step = step
+        if last < 0:
+            return self.turn_error_rad
+        a = math.exp(-(step - last) / self._turn_tau_steps)
+        e = a * self.turn_error_rad - (1.0 - a) * self._turn_fraction * phi
+        self.turn_error_rad = e
+        return e
 
     def sample(self, step: int, truth: Any) -> AhrsMeasurement:
         """Measurement at ``step`` from ``truth`` (a PlantState)."""
@@ -455,6 +493,8 @@ class Ahrs(_Sensor):
             i = 0
         self._row = i + 1
         e0, e1, e2, e3, e4, e5, e6, e7, e8 = block[i]
+        if self._turn_fraction:
+            e0 += self._turn_error(step, phi)
         phi += e0
         if not -_PI < phi <= _PI:
             phi = wrap_pi(phi)
@@ -546,6 +586,8 @@ class GaussMarkovAhrs(Ahrs):
         g1 = a * gm[1] + gw1
         gm[0] = g0
         gm[1] = g1
+        if self._turn_fraction:
+            w0 += self._turn_error(step, phi)
         phi += w0 + g0
         if not -_PI < phi <= _PI:
             phi = wrap_pi(phi)
