@@ -45,6 +45,7 @@ def test_calibrate_command_on_two_experiments(tmp_path):
     out = tmp_path / "cal"
     args = ["--training", "ch3_sigma_p_small,ch4_rta_small", "--models", "cg,fin"]
     args += ["--cy0=-0.013", "--fin-cy0=-0.013", "--gm-std", "1.94", "--gps-std", "1.0"]
+    args += ["--turn-error", "0"]
     args += ["--seeds", "2", "--out", str(out), "--jobs", "2", "--quiet"]
     assert main(args) == 0
     doc = json.loads((out / "calibration.json").read_text(encoding="utf-8"))
@@ -165,3 +166,70 @@ def test_adopt_writes_an_unidentified_parameter_as_held_not_chosen(tmp_path, mon
     text = rep.markdown()
     assert "held at their documented values, not fitted: plant.mass_scale;" in text
     assert f"not identified by the training set, so held at their documented values: {key}" in text
+
+
+def _row(figure: str, ours, res: float) -> dict:
+    return {
+        "experiment": "e",
+        "figure": figure,
+        "thesis": "~15 s",
+        "class": "strong",
+        "ours": ours,
+        "verdict": "OUTSIDE",
+        "residual_bands": res,
+    }
+
+
+def _points_with_a_never_figure() -> list:
+    """Cy0 -0.008 never reaches 'time' (cost 1 band there) where 0 reaches it late (2.6 bands
+    past its edge); on 'error' and 'bank' 0 is a little better: hand-worked costs 1 + 0.25 + 9
+    = 10.25 and 6.76 + 0.04 + 8.41 = 15.21."""
+    return [
+        calibration.Point(
+            {"plant.cy0": -0.008},
+            [_row("time", None, 1.0), _row("error", 8.3, 0.5), _row("bank", 14.9, -3.0)],
+            10.25,
+            1,
+            3,
+        ),
+        calibration.Point(
+            {"plant.cy0": 0.0},
+            [_row("time", 28.0, 2.6), _row("error", 7.4, 0.2), _row("bank", 14.2, -2.9)],
+            15.21,
+            1,
+            3,
+        ),
+    ]
+
+
+def test_separation_names_the_figures_that_choose_a_value():
+    pts = _points_with_a_never_figure()
+    (prof,) = calibration.profiles(pts)
+    sep = calibration.separation(pts, prof, top=1)
+    assert (sep.best.value, sep.next.value) == (-0.008, 0.0)
+    ((a, b),) = sep.figures
+    assert a["figure"] == b["figure"] == "time"
+    # the rest: error 0.04 - 0.25, bank 8.41 - 9; the whole difference 15.21 - 10.25
+    assert sep.rest_bands2 == pytest.approx(0.04 - 0.25 + 8.41 - 9.0)
+    assert sep.rest_bands2 + (2.6**2 - 1.0) == pytest.approx(15.21 - 10.25)
+    text = calibration.separation_text(sep, prof.key)
+    assert "'time' never (+1.00) against 28.0 (+2.60): +5.76" in text
+    assert "(+4.96 bands^2)" in text
+
+
+def test_the_choice_without_the_figures_some_points_never_produce():
+    """Without 'time' (never at -0.008), 0 costs 8.45 against 9.25: the report says so."""
+    pts = _points_with_a_never_figure()
+    assert calibration.never_somewhere(pts) == [("e", "time")]
+    assert calibration.costs_without(pts, [("e", "time")]) == pytest.approx(
+        [0.25 + 9.0, 0.04 + 8.41]
+    )
+    md = calibration.markdown(["e"], pts, calibration.choose(pts), (1, 2), {})
+    section = md.split("## The choice without the figures some points never produce")[1]
+    section = section.split("## Every point")[0]
+    assert "e 'time'" in section and "the least cost is 8.45 bands^2" in section
+    # 9.25 is within 1 band^2 of 8.45: both points are listed, least first
+    assert "2 point(s) lie within 1 band^2 of it (the chosen point: 9.25)" in section
+    assert section.index("| 0.0 | 8.45 | 15.21 |") < section.index(
+        "| -0.008 | 9.25 | 10.25 **(chosen)** |"
+    )

@@ -17,6 +17,9 @@ The parts (docs/equations.md section 11, "The error budget", gives each source):
   ``sensors.gps.drift_tau_s``, the PX4 SITL GPS model's ``gps_corellation_time``), 0.5 m white
   noise, 0.1 s latency (ArduPilot SITL's SIM_GPS_LAG_MS);
 * turbulence: MIL-F-8785C light Dryden at the flights' 150 m (``wind.turbulence``);
+* the AHRS's turn error, the part of a coordinated turn's centripetal acceleration its attitude
+  filter leaves uncompensated (``sensors.ahrs.turn_error_fraction``; Euston et al. 2008): free in
+  the calibration, which fits it at 0, so it is shown as a candidate added to the budget;
 * the servo path: the HS5645MG dead zone of Appendix A (+-0.1 deg,
   ``plant.servo_dead_zone_deg``) and the flight computer's command resolution (0.1 deg, a 1 us
   PWM step on Table A.2's 0.1 deg/us, ``plant.servo_resolution_deg``); backlash
@@ -43,6 +46,7 @@ FIXED: dict[str, Any] = {
     "sensors.ahrs.error_model": "gauss_markov",
     "sensors.gps.drift_tau_s": 60.0,
     "plant.servo_resolution_deg": 0.1,
+    "sensors.ahrs.turn_error_tau_s": 20.0,
 }
 """The budget's parts held at their documented values while the calibration fits the rest:
 the take-off mass (10.0 kg, aircraft/yak54/README.md item 6; the Chapter 3 flights cannot
@@ -59,6 +63,7 @@ holds two of those logs' SHA-256)."""
 FREE: dict[str, tuple[Any, ...]] = {
     "sensors.ahrs.gm_attitude_std_deg": (1.0, 1.94, 2.5),
     "sensors.gps.drift_std_m": (1.0, 1.7, 2.5),
+    "sensors.ahrs.turn_error_fraction": (0.0, 0.2, 0.35, 0.5),
 }
 """The budget's parameters ``yak54sim calibrate`` frees beside the side force: the AHRS's
 coloured error (its source value 1.94 deg: the MTi's 2 deg RMS dynamic accuracy less its static
@@ -69,6 +74,7 @@ model's earlier value)."""
 DOCUMENTED: dict[str, Any] = {
     "sensors.ahrs.gm_attitude_std_deg": 1.94,
     "sensors.gps.drift_std_m": 1.70,
+    "sensors.ahrs.turn_error_fraction": 0.0,
     "plant.cy0": -0.013,
 }
 """The documented value of each free parameter: what the calibration holds it at when the
@@ -146,6 +152,12 @@ SENSITIVITIES: tuple[Source, ...] = (
         "servo backlash 0.5 deg",
         "a play of 0.5 deg on the aileron, elevator and rudder (no HS5645MG figure)",
         (("plant.servo_backlash_deg", 0.5),),
+    ),
+    Source(
+        "AHRS turn error 0.2",
+        "a fifth of the turn's centripetal acceleration left in the attitude filter's "
+        "vertical reference, 20 s (Euston et al. 2008; fitted at 0, docs/calibration.md)",
+        (("sensors.ahrs.turn_error_fraction", 0.2),),
     ),
 )
 """Candidates added to the full budget, not part of it (their changes switch them ON)."""

@@ -1,7 +1,7 @@
 """``yak54sim calibrate [--training KEYS] [--models LIST] [--cy0 LIST] [--fin-cy0 LIST]
-[--gm-std LIST] [--gps-std LIST] [--mass-scale LIST] [--seeds N] [--out DIR] [--force]
-[--resume] [--jobs N] [--adopt]``: fit the free plant and error-budget numbers on a declared
-training set of the thesis's experiments, on the median of every figure over seeds 1..N
+[--gm-std LIST] [--gps-std LIST] [--turn-error LIST] [--mass-scale LIST] [--seeds N] [--out DIR]
+[--force] [--resume] [--jobs N] [--adopt]``: fit the free plant and error-budget numbers on a
+declared training set of the thesis's experiments, on the median of every figure over seeds 1..N
 (yak54sim/reproduce/calibration.py), and write the fit, its residuals, the cost profile of
 every free parameter and the chosen values (DIR/calibration.json, DIR/calibration.md);
 ``--adopt`` also writes them into scenarios/thesis/plant.json, the plant of every reproduction
@@ -85,6 +85,11 @@ def build_parser(prog: str = "yak54sim calibrate") -> argparse.ArgumentParser:
         help="GPS correlated error, sensors.gps.drift_std_m values (m)",
     )
     ap.add_argument(
+        "--turn-error",
+        default=_csv(budget.FREE["sensors.ahrs.turn_error_fraction"]),
+        help="AHRS turn error, sensors.ahrs.turn_error_fraction values (0..1)",
+    )
+    ap.add_argument(
         "--mass-scale",
         default=_csv([budget.FIXED["plant.mass_scale"]]),
         help="mass factors (one value: fixed; default the documented 10 kg)",
@@ -137,6 +142,7 @@ def _inputs(args: argparse.Namespace, ap: argparse.ArgumentParser) -> tuple[tupl
         free = {
             "sensors.ahrs.gm_attitude_std_deg": _floats("--gm-std", args.gm_std),
             "sensors.gps.drift_std_m": _floats("--gps-std", args.gps_std),
+            "sensors.ahrs.turn_error_fraction": _floats("--turn-error", args.turn_error),
         }
         fixed = dict(budget.FIXED)
         if len(mass) == 1:
@@ -177,6 +183,7 @@ def _command(args: argparse.Namespace, *more: str) -> str:
             f"--fin-cy0={args.fin_cy0}",
             f"--gm-std={args.gm_std}",
             f"--gps-std={args.gps_std}",
+            f"--turn-error={args.turn_error}",
             f"--mass-scale={args.mass_scale}",
             f"--seeds {args.seeds}",
             *more,

@@ -289,6 +289,128 @@ def profiles(points: Sequence[Point]) -> list[Profile]:
     return [p for p in out if len(p.steps) > 1]
 
 
+@dataclass(frozen=True)
+class Separation:
+    """What sets a profile's least-cost value apart from its next-best one: the training
+    figures whose squared residuals differ most between the two points (each value with the
+    others refitted), and the rest of the difference."""
+
+    best: ProfileStep
+    next: ProfileStep
+    figures: tuple[tuple[dict[str, Any], dict[str, Any]], ...]
+    """(residual row at the best point, the same figure's at the next-best point), largest
+    difference of the squares first."""
+    rest_bands2: float
+    """The cost difference the other figures make together (bands^2)."""
+
+
+def separation(points: Sequence[Point], prof: Profile, top: int = 3) -> Separation | None:
+    """The ``top`` figures that separate ``prof``'s least-cost value from its next-best one
+    (None for a profile of one value, or when a point is missing): how a reader sees which
+    figures identify a parameter, e.g. one figure never reached at one value and late at the
+    other (NEVER_RESIDUAL against the late figure's distance past its band)."""
+    steps = sorted(prof.steps, key=lambda s: s.cost)
+    if len(steps) < 2:
+        return None
+
+    def point_of(step: ProfileStep) -> Point | None:
+        want = {prof.key: step.value, **step.refit}
+        return next((p for p in points if p.values == want), None)
+
+    a, b = point_of(steps[0]), point_of(steps[1])
+    if a is None or b is None:
+        return None
+    pairs = [
+        (ra, rb)
+        for ra, rb in zip(a.residuals, b.residuals, strict=True)
+        if math.isfinite(ra["residual_bands"]) and math.isfinite(rb["residual_bands"])
+    ]
+    pairs.sort(key=lambda r: -abs(r[1]["residual_bands"] ** 2 - r[0]["residual_bands"] ** 2))
+    shown = pairs[:top]
+    total = sum(rb["residual_bands"] ** 2 - ra["residual_bands"] ** 2 for ra, rb in pairs)
+    part = sum(rb["residual_bands"] ** 2 - ra["residual_bands"] ** 2 for ra, rb in shown)
+    return Separation(steps[0], steps[1], tuple(shown), total - part)
+
+
+def _ours(row: dict[str, Any]) -> str:
+    ours = row["ours"]
+    if ours is None:
+        return "never"
+    return f"{ours:.1f}" if isinstance(ours, float) else str(ours)
+
+
+def separation_text(sep: Separation, key: str) -> str:
+    """One sentence: the figures that separate the two values, each with ours and its residual
+    at both, and the squares' difference."""
+    parts = [
+        f"{ra['experiment']} '{ra['figure']}' {_ours(ra)} ({ra['residual_bands']:+.2f}) against "
+        f"{_ours(rb)} ({rb['residual_bands']:+.2f}): "
+        f"{rb['residual_bands'] ** 2 - ra['residual_bands'] ** 2:+.2f}"
+        for ra, rb in sep.figures
+    ]
+    return (
+        f"What separates {_short(key)} = {sep.best.value} from the next-best {sep.next.value} "
+        f"(+{sep.next.cost - sep.best.cost:.2f} bands^2), the figures whose squared residuals "
+        f"differ most: {'; '.join(parts)}; the other figures together {sep.rest_bands2:+.2f}."
+    )
+
+
+def never_somewhere(points: Sequence[Point]) -> list[tuple[str, str]]:
+    """The training figures (experiment, figure) that at least one grid point never produces:
+    the ones whose cost there is the NEVER_RESIDUAL rule's, not a distance."""
+    out: list[tuple[str, str]] = []
+    for p in points:
+        for r in p.residuals:
+            key = (r["experiment"], r["figure"])
+            if r["ours"] is None and key not in out:
+                out.append(key)
+    return out
+
+
+def costs_without(points: Sequence[Point], leave_out: Sequence[tuple[str, str]]) -> list[float]:
+    """Every point's cost (bands^2, grid order) with the ``leave_out`` figures left out."""
+    skip = set(leave_out)
+    return [
+        sum(
+            r["residual_bands"] ** 2
+            for r in p.residuals
+            if (r["experiment"], r["figure"]) not in skip and math.isfinite(r["residual_bands"])
+        )
+        for p in points
+    ]
+
+
+def _without_never_lines(points: Sequence[Point], best: Point, keys: list[str]) -> list[str]:
+    """The report's section on the choice without the figures some points never produce."""
+    never = never_somewhere(points)
+    if not never:
+        return []
+    costs = costs_without(points, never)
+    least = min(costs)
+    near = sorted(
+        (c, p) for c, p in zip(costs, points, strict=True) if c < least + IDENTIFIED_BANDS2
+    )
+    named = "; ".join(f"{e} '{f}'" for e, f in never)
+    lines = [
+        "## The choice without the figures some points never produce",
+        "",
+        f"A figure a point never produces costs {NEVER_RESIDUAL:g} band there (the rule above), "
+        "less than a late one more than a band past its edge, so those figures can choose a "
+        f"plant by whether it ever reaches their threshold. They are: {named}. With them left "
+        f"out, the least cost is {least:.2f} bands^2, and {len(near)} point(s) lie within "
+        f"{IDENTIFIED_BANDS2:g} band^2 of it (the chosen point: {costs[points.index(best)]:.2f}):",
+        "",
+        "| " + " | ".join(_short(k) for k in keys) + " | cost without them | cost |",
+        "|" + "---|" * (len(keys) + 2),
+    ]
+    for c, p in near:
+        mark = " **(chosen)**" if p is best else ""
+        lines.append(
+            "| " + " | ".join(str(p.values[k]) for k in keys) + f" | {c:.2f} | {p.cost:.2f}{mark} |"
+        )
+    return [*lines, ""]
+
+
 def document(
     training: Sequence[str],
     grid: Sequence[dict[str, Any]],
@@ -380,6 +502,10 @@ def markdown(
             refit = ", ".join(f"{_short(k)} = {v}" for k, v in s.refit.items())
             lines.append(f"| {s.value} | {s.cost:.2f} | {refit} |")
         lines.append("")
+        sep = separation(points, prof)
+        if sep is not None:
+            lines += [separation_text(sep, prof.key), ""]
+    lines += _without_never_lines(points, best, keys)
     lines += [
         "## Every point",
         "",
@@ -401,10 +527,8 @@ def markdown(
         "|---|---|---|---|---|---|---|",
     ]
     for r in best.residuals:
-        ours = r["ours"]
-        o = "never" if ours is None else (f"{ours:.1f}" if isinstance(ours, float) else str(ours))
         lines.append(
-            f"| {r['experiment']} | {r['figure']} | {r['thesis']} | {r['class']} | {o} | "
+            f"| {r['experiment']} | {r['figure']} | {r['thesis']} | {r['class']} | {_ours(r)} | "
             f"{r['verdict']} | {r['residual_bands']:+.2f} |"
         )
     return "\n".join(lines) + "\n"
