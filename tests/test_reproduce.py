@@ -445,3 +445,52 @@ def test_mirror_goal_line_counts_the_laws_and_winds_that_meet_it_per_plant():
     assert "A: 1 of 2 (missed: sigma_c 4 m/s along the leg); B: 1 of 1." in text
     assert "C:" not in text
     assert report._mirror_goal_text(ags[3:]) == ""  # one seed only: no line
+
+
+def test_the_goal_runs_are_the_magnitude_experiments_on_every_seed_plant():
+    """The 7 steady-error magnitudes of 6 experiments; the chosen plant's runs are the
+    experiments' own (same keys: flown once); another plant's carry its changes."""
+    from yak54sim.reproduce import goals
+    from yak54sim.reproduce.experiments import by_key
+
+    exps = goals.steady_experiments()
+    mags = [r for e in exps for r in e.rows if r.banded and r.claim.quantity == "steady"]
+    assert len(mags) == 7 and len(exps) == 6
+    runs = goals.goal_specs((1, 2))
+    assert len(runs) == len(studies.EVERY_SEED_PLANTS) * len(exps) * 2
+    for plant, key, seed, roles in runs:
+        own = by_key()[key].runs
+        for role, spec in roles.items():
+            assert spec.seed == seed
+            if plant == studies.CHOSEN:
+                assert spec.key == own[role].at_seed(seed).key
+            else:
+                assert spec.changes[-len(studies.PLANTS[plant]) :] == studies.PLANTS[plant]
+
+
+def test_goals_table_puts_both_goals_side_by_side():
+    from yak54sim.analysis.report import Report
+    from yak54sim.reproduce import goals, report
+
+    m = goals.Magnitude
+    rows = [
+        goals.PlantGoals(
+            "A",
+            (m("e1", "steady error", "7 m", 7.2, "inside"), m("e2", "x", "6 m", None, "not run")),
+            5,
+            12,
+        ),
+        goals.PlantGoals(
+            "B",
+            (m("e1", "steady error", "7 m", 2.0, "OUTSIDE"), m("e2", "x", "6 m", 6.1, "inside")),
+            12,
+            12,
+        ),
+    ]
+    assert [g.inside for g in rows] == [1, 1]
+    rep = Report("t")
+    report._goals(rep, rows)
+    md = rep.markdown()
+    assert "| plant | e1: steady error (7 m) | e2: x (6 m) | magnitudes inside |" in md
+    assert "| A | 7.2 m | never | 1 of 2 | 5 of 12 |" in md
+    assert "| B | 2.0 m OUT | 6.1 m | 1 of 2 | 12 of 12 |" in md

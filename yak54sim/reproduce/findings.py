@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -41,6 +41,7 @@ from yak54sim.reproduce import bands, budget, metrics, rollstep, seeds, studies,
 from yak54sim.reproduce.bands import Claim
 from yak54sim.reproduce.budget import BudgetFigure
 from yak54sim.reproduce.experiments import RunSpec
+from yak54sim.reproduce.goals import PlantGoals
 from yak54sim.reproduce.job import ExperimentResult, OrbitRow, Results
 from yak54sim.reproduce.runner import logs_of, scenario_of
 from yak54sim.reproduce.seeds import SeedHeadline
@@ -485,6 +486,9 @@ class MirrorStudy:
     (issue 23: within 5 s at >= 80 % of the seeds)."""
     first_seed: int = 1
     """The seed of the trims and of ``pairs``."""
+    goals: tuple[PlantGoals, ...] = ()
+    """Issue 23's two goals on each plant flown at every seed: the steady-error magnitudes
+    inside their band at the median, the law-wind pairs whose mirrored captures agree."""
 
 
 @dataclass(frozen=True)
@@ -830,7 +834,11 @@ def _envelope(env: list[studies.EnvelopeFigures]) -> EnvelopeStudy:
     )
 
 
-def _mirror(mirror: list[studies.MirrorFigures], first_seed: int) -> MirrorStudy:
+def _mirror(
+    mirror: list[studies.MirrorFigures],
+    first_seed: int,
+    plant_goals: Sequence[PlantGoals] = (),
+) -> MirrorStudy:
     from yak54sim.reproduce import plant_choice
 
     order = list(studies.PLANTS)
@@ -854,6 +862,7 @@ def _mirror(mirror: list[studies.MirrorFigures], first_seed: int) -> MirrorStudy
         tuple(pairs),
         agreements=tuple(studies.mirror_agreements(mirror)),
         first_seed=first_seed,
+        goals=tuple(plant_goals),
     )
 
 
@@ -915,7 +924,7 @@ def reproduce_findings(res: Results, drawn: Drawn, total_s: float) -> ReproduceF
         orbit=None if res.orbit is None else _orbit(res.orbit, drawn.orbit),
         envelope=None if res.envelope is None else _envelope(res.envelope),
         sensors=None if res.sensors is None else tuple(res.sensors),
-        mirror=None if res.mirror is None else _mirror(res.mirror, res.seeds[0]),
+        mirror=None if res.mirror is None else _mirror(res.mirror, res.seeds[0], res.goals or ()),
         budget=None if res.budget is None else _budget(res.budget),
         seeds=tuple(res.seeds),
     )

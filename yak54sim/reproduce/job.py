@@ -14,8 +14,9 @@ import subprocess
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-from yak54sim.reproduce import bands, budget, seeds, studies, verdicts
+from yak54sim.reproduce import bands, budget, goals, seeds, studies, verdicts
 from yak54sim.reproduce.experiments import EXPERIMENTS, Experiment, RunSpec
+from yak54sim.reproduce.goals import PlantGoals
 from yak54sim.reproduce.runner import Clock, Flown, PendingKey, fly, logs_of, scenario_of
 
 STUDIES = ("orbit_entry", "envelope", "sensors", "sideforce", "budget")
@@ -88,6 +89,9 @@ class Results:
     """The seeds every experiment was flown at (the studies fly seed 1 unless they say)."""
     budget: list[budget.BudgetFigure] | None = None
     """The error budget's study: each part's share of the steady error (None: not selected)."""
+    goals: list[PlantGoals] | None = None
+    """Issue 23's two goals (the steady-error magnitudes, the mirrored captures) on each plant
+    the side-force study flies at every seed (None: not selected)."""
 
     def figures(self) -> list[seeds.SeedFigure]:
         """Every figure of every experiment over the seeds."""
@@ -211,8 +215,10 @@ def reproduce(
                 specs += list(trio)
     if "sensors" in sts:
         specs += [spec for _, _, spec in studies.sensor_specs()]
+    goal_runs = goals.goal_specs(seed_list) if "sideforce" in sts else []
     if "sideforce" in sts:
         specs += [m[-1] for m in studies.mirror_specs(seed_list)]
+        specs += [spec for *_, roles in goal_runs for spec in roles.values()]
     budget_runs = budget.budget_specs(seed_list) if "budget" in sts else []
     specs += [b[-1] for b in budget_runs]
     flown = fly(specs, jobs, on_done, stop)
@@ -225,6 +231,12 @@ def reproduce(
     if budget_runs:
         logs = {b[-1].key: flown[b[-1].key].log for b in budget_runs if b[-1].key in flown}
         budget_figures = budget.budget_figures(budget_runs, logs)
+    mirror = _mirror_rows(flown, seed_list) if "sideforce" in sts else None
+    plant_goals = (
+        goals.plant_goals(goal_runs, flown, studies.mirror_agreements(mirror))
+        if mirror is not None
+        else None
+    )
     res = Results(
         results,
         flown,
@@ -236,10 +248,11 @@ def reproduce(
         jobs,
         only=only,
         sensors=_sensor_rows(flown) if "sensors" in sts else None,
-        mirror=_mirror_rows(flown, seed_list) if "sideforce" in sts else None,
+        mirror=mirror,
         interrupted=stop is not None and stop(),
         seeds=seed_list,
         budget=budget_figures,
+        goals=plant_goals,
     )
     from yak54sim.pool.executor import default_workers
 

@@ -42,6 +42,7 @@ from yak54sim.reproduce.findings import (
     reproduce_findings,
 )
 from yak54sim.reproduce.findings import headline as headline_counts
+from yak54sim.reproduce.goals import PlantGoals
 from yak54sim.reproduce.job import STUDIES, ExperimentResult, Results
 from yak54sim.reproduce.readme import COUNT_PREFIX, ROW_HEADER
 from yak54sim.reproduce.runner import logs_of, scenario_of
@@ -870,7 +871,11 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "with a smaller one (plant.cy0 = "
         + ", and ".join(f"{c:g}" for c in studies.SMALLER_CY0)
         + ", the calibration's next grid point, docs/calibration.md: how small the side force "
-        "must be for the captures to agree). "
+        "must be for the captures to agree), or without its side force and with an AHRS turn "
+        "error in its place (sensors.ahrs.turn_error_fraction = "
+        + ", and ".join(f"{t:g}" for t in studies.TURN_ERRORS)
+        + ": an error odd in the bank, docs/equations.md section 11; the calibration fits it at "
+        "0). "
         f"Capture: the true |y| below {metrics.CAPTURE_M:g} m for good; offset, bank and "
         "sideslip: medians of the true values from 10 s after capture to the end (y > 0 right "
         "of the leg)."
@@ -920,6 +925,48 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "equilibrium, on the slow tail of its approach, and crosses -10 m, coming from the "
         "left, 10 + y0 from it, still fast. Each seed draws its own AHRS bias and coloured "
         "error, which act like a side force of either sign."
+    )
+    _goals(rep, m.goals)
+
+
+def _goals(rep: Report, plant_goals: Sequence[PlantGoals]) -> None:
+    """Issue 23's two goals on each plant flown at every seed, side by side."""
+    if not plant_goals:
+        return
+    first = plant_goals[0].magnitudes
+    rep.paragraph(
+        "Issue 23's two goals on each plant flown at every seed: the steady-error magnitudes "
+        "the thesis states, medians over the seeds against their band of issue 23 (the goal: "
+        f"inside in at least 5 of {len(first)}; the chosen plant's are the experiments' own "
+        "figures, the other plants fly the same runs with their changes), and the law-wind "
+        "pairs whose mirrored captures agree within "
+        f"{studies.MIRROR_DIFF_S:g} s at >= {seeds.ROBUST_SHARE * 100:g} % of the seeds (the "
+        "goal: every one). OUT: outside its band."
+    )
+    rows = []
+    for g in plant_goals:
+        cells = [
+            "never"
+            if m.median_m is None
+            else f"{m.median_m:.1f} m" + ("" if m.verdict == bands.INSIDE else " OUT")
+            for m in g.magnitudes
+        ]
+        rows.append(
+            [
+                g.plant,
+                *cells,
+                f"{g.inside} of {len(g.magnitudes)}",
+                f"{g.mirror_met} of {g.mirror_pairs}",
+            ]
+        )
+    rep.table(
+        [
+            "plant",
+            *(f"{m.experiment}: {m.figure} ({m.thesis})" for m in first),
+            "magnitudes inside",
+            "mirrored pairs agreeing",
+        ],
+        rows,
     )
 
 

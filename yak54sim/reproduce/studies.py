@@ -393,6 +393,12 @@ SMALLER_CY0 = (-0.002, -0.004)
 next grid point)."""
 SMALLER_SIDE_FORCES = tuple(f"chosen, Cy0 = {c:g}" for c in SMALLER_CY0)
 """Their plants' names."""
+TURN_ERRORS = (0.2, 0.35, 0.5)
+"""The AHRS turn errors (``sensors.ahrs.turn_error_fraction``) flown without the side force: an
+error odd in the bank, which leaves mirrored captures alike (0.2: the calibration's next grid
+value; 0.5: the one that puts the most steady-error magnitudes inside their bands)."""
+TURN_PLANTS = tuple(f"chosen without its side force, turn error {f:g}" for f in TURN_ERRORS)
+"""Their plants' names."""
 PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
     "before (force at the CG)": PLANT_BEFORE_CHANGES,
     "fin force, rudder trim": (
@@ -410,6 +416,10 @@ PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
     "chosen": (),
     "chosen without its side force": (("plant.cy0", 0.0),),
     **{name: (("plant.cy0", c),) for name, c in zip(SMALLER_SIDE_FORCES, SMALLER_CY0, strict=True)},
+    **{
+        name: (("plant.cy0", 0.0), ("sensors.ahrs.turn_error_fraction", f))
+        for name, f in zip(TURN_PLANTS, TURN_ERRORS, strict=True)
+    },
 }
 """The plant before issue 18 (Cy0 = -0.013 at the CG, 10 kg, trimmed at zero sideslip with the
 rudder), the same Cy0 as a fin force at the fin arm of the model's rudder (0.933 m) trimmed as
@@ -418,10 +428,12 @@ the rudder at neutral (issue 18's trim), and the calibrated plant every experime
 reproduction's, scenarios/thesis/plant.json), and that plant with its calibrated Cy0 removed
 and every sensor error kept (is a mirrored capture's asymmetry the side force's?), or with a
 smaller side force (:data:`SMALLER_CY0`: how small it must be for the mirrored captures to
-agree)."""
+agree), or with an AHRS turn error in its place (:data:`TURN_ERRORS`)."""
 CHOSEN = "chosen"
 NO_SIDE_FORCE = "chosen without its side force"
 BEFORE = "before (force at the CG)"
+EVERY_SEED_PLANTS = (CHOSEN, NO_SIDE_FORCE, *SMALLER_SIDE_FORCES, *TURN_PLANTS)
+"""The plants flown at every seed: the mirrored captures and issue 23's two goals on each."""
 MIRROR_OFFSET_M = 200.0
 MIRROR_SPEEDS = (28.0, 33.0, 38.0)
 MIRROR_WINDS: dict[str, float] = {"calm": 0.0, "4 m/s along the leg": 4.0}
@@ -477,8 +489,8 @@ MirrorKey = tuple[str, str, str, float, float, int]
 def mirror_specs(seed_list: tuple[int, ...] = (1,)) -> list[tuple[MirrorKey, RunSpec]]:
     """The side-force study's runs: the straight-leg trims (sigma_p from the right at 28, 33
     and 38 m/s, 4 m/s wind, seed 1, every plant), and the mirrored captures (every law, both
-    sides, calm and 4 m/s along the leg) on the chosen plant, on it without its side force and
-    with the smaller ones at every seed, and on the plant before calibration at seed 1."""
+    sides, calm and 4 m/s along the leg) on the plants of :data:`EVERY_SEED_PLANTS` at every
+    seed, and on the plant before calibration at seed 1."""
     first = seed_list[0]
     out: list[tuple[MirrorKey, RunSpec]] = []
     for plant in PLANTS:
@@ -486,7 +498,7 @@ def mirror_specs(seed_list: tuple[int, ...] = (1,)) -> list[tuple[MirrorKey, Run
             key: MirrorKey = (plant, "sigma_p", "right", v, 4.0, first)
             out.append((key, mirror_spec(plant, "sigma_p", "right", v, 4.0, first)))
     listed = {k for k, _ in out}
-    every_seed = [(p, seed_list) for p in (CHOSEN, NO_SIDE_FORCE, *SMALLER_SIDE_FORCES)]
+    every_seed = [(p, seed_list) for p in EVERY_SEED_PLANTS]
     for plant, seeds_of in (*every_seed, (BEFORE, (first,))):
         for law in MIRROR_LAWS:
             for side in ("right", "left"):
