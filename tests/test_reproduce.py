@@ -494,3 +494,41 @@ def test_goals_table_puts_both_goals_side_by_side():
     assert "| plant | e1: steady error (7 m) | e2: x (6 m) | magnitudes inside |" in md
     assert "| A | 7.2 m | never | 1 of 2 | 5 of 12 |" in md
     assert "| B | 2.0 m OUT | 6.1 m | 1 of 2 | 12 of 12 |" in md
+
+
+@pytest.mark.parametrize("interrupted", [True, False])
+def test_docs_are_written_only_by_a_whole_reproduction(tmp_path, monkeypatch, interrupted):
+    """``--docs`` after a signal stopped the flying leaves docs/validation.md and the README
+    table as they were (an interrupted reproduction once overwrote them with its empty
+    report); a finished one writes both."""
+    import shutil
+
+    from yak54sim import resources
+    from yak54sim.reproduce import cli, job, readme
+
+    root = tmp_path / "checkout"
+    (root / "docs").mkdir(parents=True)
+    shutil.copy(resources.checkout_root() / "README.md", root / "README.md")
+    (root / readme.VALIDATION).write_text("the committed report\n", encoding="utf-8")
+    before = {p: (root / p).read_bytes() for p in ("README.md", readme.VALIDATION)}
+    monkeypatch.setattr(resources, "checkout_root", lambda: root)
+
+    def fake(*args, **kwargs):
+        seeds = tuple(kwargs["seed_list"])
+        return job.Results(
+            [],
+            {},
+            None,
+            None,
+            "2026-01-01 00:00 UTC",
+            "abc",
+            2,
+            interrupted=interrupted,
+            seeds=seeds,
+        )
+
+    monkeypatch.setattr(job, "reproduce", fake)
+    cli.main(["--seeds", "10", "--docs", "--out", str(tmp_path / "out"), "--quiet"])
+    after = {p: (root / p).read_bytes() for p in before}
+    assert (after == before) is interrupted
+    assert (tmp_path / "out" / "report.md").is_file()  # the run's own report is written

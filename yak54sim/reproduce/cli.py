@@ -12,7 +12,7 @@ seed S: ``yak54sim run scenarios/thesis/X.yaml --seed S`` flies the same run).
 ``sideforce``, ``budget``). ``--jobs``: worker processes of the project's pool (default: all
 cores). ``--docs``: also write ``docs/validation.md`` (the report without its figures) and
 regenerate the README's comparison table from it; only for a full run (not with ``--only``),
-at 10 seeds or more.
+at 10 seeds or more, and a reproduction a signal interrupted leaves them as they were.
 
 Exit codes: 0 the report was written (rows outside their bands are findings, not failures);
 1 a run crashed (a defect; the report says which); 2 bad input; 3 the output could not be
@@ -129,8 +129,10 @@ def main(argv: Sequence[str] | None = None, prog: str = "yak54sim reproduce") ->
 
         print(report.headline(res).replace("**", ""))
         print(f"wrote {md} and {page} ({res.n_runs} runs, {res.wall_s:.0f} s)")
-        if args.docs:
+        if args.docs and not res.interrupted:
             print(f"wrote {root / readme.VALIDATION} and the README table")
+        elif args.docs:
+            print(f"{root / readme.VALIDATION} and the README table left as they were")
     if sig.received is not None:
         what = "marked interrupted" if res.interrupted else "finished and written whole"
         print(f"{prog}: stopped by {sig.name}: the report is {what}", file=sys.stderr)
@@ -172,7 +174,7 @@ def _reproduce_into(
             "seeds": list(res.seeds),
         }
     )
-    if args.docs:
+    if args.docs and not res.interrupted:  # the committed report is a whole one, never a part
         _write_docs(root, doc)
     return res
 
