@@ -18,8 +18,9 @@ The parts (docs/equations.md section 11, "The error budget", gives each source):
   noise, 0.1 s latency (ArduPilot SITL's SIM_GPS_LAG_MS);
 * turbulence: MIL-F-8785C light Dryden at the flights' 150 m (``wind.turbulence``);
 * the AHRS's turn error, the part of a coordinated turn's centripetal acceleration its attitude
-  filter leaves uncompensated (``sensors.ahrs.turn_error_fraction``; Euston et al. 2008): free in
-  the calibration, which fits it at 0, so it is shown as a candidate added to the budget;
+  filter leaves uncompensated (``sensors.ahrs.turn_error_fraction``; Euston et al. 2008): a
+  candidate, off in the adopted budget, shown added to it (``yak54sim calibrate --turn-error``
+  frees it: docs/calibration-turn-error.md);
 * the servo path: the HS5645MG dead zone of Appendix A (+-0.1 deg,
   ``plant.servo_dead_zone_deg``) and the flight computer's command resolution (0.1 deg, a 1 us
   PWM step on Table A.2's 0.1 deg/us, ``plant.servo_resolution_deg``); backlash
@@ -63,12 +64,17 @@ holds two of those logs' SHA-256)."""
 FREE: dict[str, tuple[Any, ...]] = {
     "sensors.ahrs.gm_attitude_std_deg": (1.0, 1.94, 2.5),
     "sensors.gps.drift_std_m": (1.0, 1.7, 2.5),
-    "sensors.ahrs.turn_error_fraction": (0.0, 0.2, 0.35, 0.5),
 }
 """The budget's parameters ``yak54sim calibrate`` frees beside the side force: the AHRS's
 coloured error (its source value 1.94 deg: the MTi's 2 deg RMS dynamic accuracy less its static
 bias and white part) and the GPS's correlated error (1.70 m per axis: 2.0 m CEP; 1.0 m, the
 model's earlier value)."""
+
+
+TURN_ERRORS: tuple[float, ...] = (0.0, 0.2, 0.35, 0.5)
+"""The AHRS turn error's grid when the calibration frees it (``--turn-error``; a candidate: by
+default it is held at 0, the budget without it). docs/calibration-turn-error.md is the fit with
+it freed."""
 
 
 DOCUMENTED: dict[str, Any] = {
@@ -156,7 +162,7 @@ SENSITIVITIES: tuple[Source, ...] = (
     Source(
         "AHRS turn error 0.2",
         "a fifth of the turn's centripetal acceleration left in the attitude filter's "
-        "vertical reference, 20 s (Euston et al. 2008; fitted at 0, docs/calibration.md)",
+        "vertical reference, 20 s (Euston et al. 2008; docs/calibration-turn-error.md)",
         (("sensors.ahrs.turn_error_fraction", 0.2),),
     ),
 )

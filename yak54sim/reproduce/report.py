@@ -874,8 +874,8 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "must be for the captures to agree), or without its side force and with an AHRS turn "
         "error in its place (sensors.ahrs.turn_error_fraction = "
         + ", and ".join(f"{t:g}" for t in studies.TURN_ERRORS)
-        + ": an error odd in the bank, docs/equations.md section 11; the calibration fits it at "
-        "0). "
+        + ": an error odd in the bank, docs/equations.md section 11; a candidate the adopted "
+        "budget leaves off, docs/calibration-turn-error.md). "
         f"Capture: the true |y| below {metrics.CAPTURE_M:g} m for good; offset, bank and "
         "sideslip: medians of the true values from 10 s after capture to the end (y > 0 right "
         "of the leg)."

@@ -395,8 +395,9 @@ SMALLER_SIDE_FORCES = tuple(f"chosen, Cy0 = {c:g}" for c in SMALLER_CY0)
 """Their plants' names."""
 TURN_ERRORS = (0.2, 0.35, 0.5)
 """The AHRS turn errors (``sensors.ahrs.turn_error_fraction``) flown without the side force: an
-error odd in the bank, which leaves mirrored captures alike (0.2: the calibration's next grid
-value; 0.5: the one that puts the most steady-error magnitudes inside their bands)."""
+error odd in the bank, which leaves mirrored captures alike (0.2 and 0.35: the turn-error fit's
+least-cost values, docs/calibration-turn-error.md; 0.5: the most steady-error magnitudes inside
+their bands)."""
 TURN_PLANTS = tuple(f"chosen without its side force, turn error {f:g}" for f in TURN_ERRORS)
 """Their plants' names."""
 PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
