@@ -93,6 +93,7 @@ def plant_goals(
     the seeds and its verdict, and the mirror pairs of ``agreements`` flown at more than one
     seed that meet the goal."""
     table = {e.key: e for e in EXPERIMENTS}
+    mirror = studies.over_seeds(agreements)
     by: dict[str, dict[str, dict[int, dict[str, RunSpec]]]] = {}
     for plant, key, seed, roles in runs:
         by.setdefault(plant, {}).setdefault(key, {})[seed] = roles
@@ -107,6 +108,6 @@ def plant_goals(
                     never = f.median is None or math.isnan(float(f.median))
                     med = None if never else float(f.median)
                     mags.append(Magnitude(key, f.what, f.claim.text, med, f.verdict))
-        ags = [a for a in agreements if a.plant == plant and len(a.seeds) > 1]
+        ags = mirror.get(plant, [])
         out.append(PlantGoals(plant, tuple(mags), sum(a.robust for a in ags), len(ags)))
     return out

@@ -831,12 +831,8 @@ def _mirror_goal_text(agreements: Sequence[studies.MirrorAgreement]) -> str:
     """Per plant flown at more than one seed, how many (law, wind) pairs meet the mirror goal
     (within the tolerance at >= ROBUST_SHARE of the seeds), and which miss it; "" when no plant
     was flown at more than one seed."""
-    plants: dict[str, list[studies.MirrorAgreement]] = {}
-    for ag in agreements:
-        if len(ag.seeds) > 1:
-            plants.setdefault(ag.plant, []).append(ag)
     parts = []
-    for plant, ags in plants.items():
+    for plant, ags in studies.over_seeds(agreements).items():
         miss = [f"{ag.law} {_wind_name(ag.wind_mps)}" for ag in ags if not ag.robust]
         parts.append(
             f"{plant}: {len(ags) - len(miss)} of {len(ags)}"

@@ -16,7 +16,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -612,6 +612,16 @@ class MirrorAgreement:
     def robust(self) -> bool:
         """Within at >= ROBUST_SHARE (80 %) of the seeds (the issue's criterion)."""
         return self.within >= ROBUST_SHARE * len(self.seeds)
+
+
+def over_seeds(agreements: Sequence[MirrorAgreement]) -> dict[str, list[MirrorAgreement]]:
+    """The agreements of each plant flown at more than one seed (the mirror goal is a share
+    over the seeds), by plant in their order."""
+    plants: dict[str, list[MirrorAgreement]] = {}
+    for ag in agreements:
+        if len(ag.seeds) > 1:
+            plants.setdefault(ag.plant, []).append(ag)
+    return plants
 
 
 def mirror_agreements(figures: list[MirrorFigures]) -> list[MirrorAgreement]:
