@@ -469,6 +469,9 @@ def test_the_goal_runs_are_the_magnitude_experiments_on_every_seed_plant():
 
 
 def test_goals_table_puts_both_goals_side_by_side():
+    """The magnitudes of each plant beside its mirrored captures, the side-force study's
+    agreements over the seeds (A: 5 of its 12 law-wind pairs agree at both seeds; B: all; C,
+    flown at one seed, has no share)."""
     from yak54sim.analysis.report import Report
     from yak54sim.reproduce import goals, report
 
@@ -477,19 +480,31 @@ def test_goals_table_puts_both_goals_side_by_side():
         goals.PlantGoals(
             "A",
             (m("e1", "steady error", "7 m", 7.2, "inside"), m("e2", "x", "6 m", None, "not run")),
-            5,
-            12,
         ),
         goals.PlantGoals(
             "B",
             (m("e1", "steady error", "7 m", 2.0, "OUTSIDE"), m("e2", "x", "6 m", 6.1, "inside")),
-            12,
-            12,
         ),
     ]
+
+    def pairs(plant: str, agreeing: int) -> list:
+        return [
+            studies.MirrorAgreement(
+                plant,
+                f"law{i}",
+                0.0,
+                (1, 2),
+                (10.0, 10.0),
+                (10.0, 10.0) if i < agreeing else (30.0, 30.0),
+            )
+            for i in range(12)
+        ]
+
+    ags = pairs("A", 5) + pairs("B", 12)
+    ags.append(studies.MirrorAgreement("A", "one seed", 0.0, (1,), (10.0,), (10.0,)))
     assert [g.inside for g in rows] == [1, 1]
     rep = Report("t")
-    report._goals(rep, rows)
+    report._goals(rep, rows, ags)
     md = rep.markdown()
     assert "| plant | e1: steady error (7 m) | e2: x (6 m) | magnitudes inside |" in md
     assert "| A | 7.2 m | never | 1 of 2 | 5 of 12 |" in md

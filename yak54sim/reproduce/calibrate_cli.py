@@ -86,7 +86,7 @@ def build_parser(prog: str = "yak54sim calibrate") -> argparse.ArgumentParser:
     )
     ap.add_argument(
         "--turn-error",
-        default="0.0",
+        default=_csv([budget.DOCUMENTED["sensors.ahrs.turn_error_fraction"]]),
         help="AHRS turn error, sensors.ahrs.turn_error_fraction values (0..1; default 0: held "
         f"off, the adopted budget; its grid when freed: {_csv(budget.TURN_ERRORS)})",
     )

@@ -200,13 +200,22 @@ def calibrate(
             if f.counted
         ]
         res_rows = [_residual_row(e.key, f) for e, f in figures]
-        cost = float(sum(x["residual_bands"] ** 2 for x in res_rows))
+        cost = cost_of(res_rows)
         inside = sum(f.verdict == bands.INSIDE for _, f in figures)
         out.append(Point(dict(values), res_rows, cost, inside, len(figures)))
     out.sort(key=lambda p: order.index(p.values))
     best = choose(out) if out else None
     crashed = sorted(k for k, f in flown.items() if f.status == "crashed")
     return out, best, crashed
+
+
+def cost_of(rows: Sequence[dict[str, Any]], leave_out: Sequence[tuple[str, str]] = ()) -> float:
+    """The cost (bands^2) of a point's residual rows: the sum of their squares, without the
+    ``leave_out`` figures (experiment, figure)."""
+    skip = set(leave_out)
+    return float(
+        sum(r["residual_bands"] ** 2 for r in rows if (r["experiment"], r["figure"]) not in skip)
+    )
 
 
 def held(points: Sequence[Point]) -> dict[str, Any]:
@@ -320,16 +329,15 @@ def separation(points: Sequence[Point], prof: Profile, top: int = 3) -> Separati
     a, b = point_of(steps[0]), point_of(steps[1])
     if a is None or b is None:
         return None
-    pairs = [
-        (ra, rb)
-        for ra, rb in zip(a.residuals, b.residuals, strict=True)
-        if math.isfinite(ra["residual_bands"]) and math.isfinite(rb["residual_bands"])
-    ]
-    pairs.sort(key=lambda r: -abs(r[1]["residual_bands"] ** 2 - r[0]["residual_bands"] ** 2))
+    pairs = sorted(zip(a.residuals, b.residuals, strict=True), key=lambda r: -abs(_gap(r)))
     shown = pairs[:top]
-    total = sum(rb["residual_bands"] ** 2 - ra["residual_bands"] ** 2 for ra, rb in pairs)
-    part = sum(rb["residual_bands"] ** 2 - ra["residual_bands"] ** 2 for ra, rb in shown)
-    return Separation(steps[0], steps[1], tuple(shown), total - part)
+    return Separation(steps[0], steps[1], tuple(shown), sum(_gap(r) for r in pairs[top:]))
+
+
+def _gap(pair: tuple[dict[str, Any], dict[str, Any]]) -> float:
+    """How much more one figure costs at the second point than at the first (bands^2)."""
+    ra, rb = pair
+    return rb["residual_bands"] ** 2 - ra["residual_bands"] ** 2
 
 
 def _ours(row: dict[str, Any]) -> str:
@@ -344,8 +352,7 @@ def separation_text(sep: Separation, key: str) -> str:
     at both, and the squares' difference."""
     parts = [
         f"{ra['experiment']} '{ra['figure']}' {_ours(ra)} ({ra['residual_bands']:+.2f}) against "
-        f"{_ours(rb)} ({rb['residual_bands']:+.2f}): "
-        f"{rb['residual_bands'] ** 2 - ra['residual_bands'] ** 2:+.2f}"
+        f"{_ours(rb)} ({rb['residual_bands']:+.2f}): {_gap((ra, rb)):+.2f}"
         for ra, rb in sep.figures
     ]
     return (
@@ -369,15 +376,7 @@ def never_somewhere(points: Sequence[Point]) -> list[tuple[str, str]]:
 
 def costs_without(points: Sequence[Point], leave_out: Sequence[tuple[str, str]]) -> list[float]:
     """Every point's cost (bands^2, grid order) with the ``leave_out`` figures left out."""
-    skip = set(leave_out)
-    return [
-        sum(
-            r["residual_bands"] ** 2
-            for r in p.residuals
-            if (r["experiment"], r["figure"]) not in skip and math.isfinite(r["residual_bands"])
-        )
-        for p in points
-    ]
+    return [cost_of(p.residuals, leave_out) for p in points]
 
 
 def _without_never_lines(points: Sequence[Point], best: Point, keys: list[str]) -> list[str]:

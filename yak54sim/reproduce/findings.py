@@ -487,8 +487,8 @@ class MirrorStudy:
     first_seed: int = 1
     """The seed of the trims and of ``pairs``."""
     goals: tuple[PlantGoals, ...] = ()
-    """Issue 23's two goals on each plant flown at every seed: the steady-error magnitudes
-    inside their band at the median, the law-wind pairs whose mirrored captures agree."""
+    """The steady-error magnitudes on each plant flown at every seed, issue 23's first goal
+    beside the second, these plants' ``agreements``."""
 
 
 @dataclass(frozen=True)
@@ -603,7 +603,7 @@ def headline(res: Results) -> HeadlineCounts:
     keys = [er.exp.key for er in res.experiments]
     pred = [k for k in keys if k not in training]
     train = [k for k in keys if k in training]
-    steady = [f for f in res.figures() if f.claim.quantity == "steady" and f.counted]
+    steady = [f for f in res.figures() if f.magnitude]
     return HeadlineCounts(
         all=_count_set(res),
         predictions=_count_set(res, pred) if training else None,

@@ -2,20 +2,21 @@
 (:data:`yak54sim.reproduce.studies.EVERY_SEED_PLANTS`): the steady-error magnitudes the thesis
 states, inside their band at the median over the seeds (the goal: 5 of 7), and the law-wind pairs
 whose mirrored captures agree (the goal: every one). The chosen plant's magnitudes are the
-experiments' own figures; the other plants fly the same runs with the plant's changes. One table
-that shows what each plant gives up for the other goal.
+experiments' own figures; the other plants fly the same runs with the plant's changes; the
+mirrored captures are the side-force study's own (``studies.mirror_agreements``), joined to the
+magnitudes by the report. One table that shows what each plant gives up for the other goal.
 
-Computation only: :func:`goal_specs` lists the runs, :func:`plant_goals` reads the figures off
+Computation only: :func:`goal_specs` lists the runs, :func:`plant_goals` reads the magnitudes off
 their logs (:func:`yak54sim.reproduce.verdicts.evaluate`, :func:`yak54sim.reproduce.seeds.
 aggregate`: the experiments' own code path).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+from yak54sim.arguments import jsonable
 from yak54sim.reproduce import bands, seeds, studies, verdicts
 from yak54sim.reproduce.experiments import EXPERIMENTS, Experiment, RunSpec
 from yak54sim.reproduce.runner import Flown, logs_of
@@ -67,16 +68,13 @@ class Magnitude:
 
 @dataclass(frozen=True)
 class PlantGoals:
-    """Issue 23's two goals on one plant."""
+    """The steady-error magnitudes on one plant (its mirrored captures are the side-force
+    study's agreements of the same plant, ``MirrorStudy.agreements``)."""
 
     plant: str
     """The plant, as the side-force study names it."""
     magnitudes: tuple[Magnitude, ...]
     """The steady-error magnitudes, in the experiments' order."""
-    mirror_met: int
-    """Law-wind pairs whose mirrored captures agree within 5 s at >= 80 % of the seeds."""
-    mirror_pairs: int
-    """Law-wind pairs flown on this plant at every seed."""
 
     @property
     def inside(self) -> int:
@@ -84,16 +82,10 @@ class PlantGoals:
         return sum(m.verdict == bands.INSIDE for m in self.magnitudes)
 
 
-def plant_goals(
-    runs: Sequence[GoalRuns],
-    flown: Mapping[str, Flown],
-    agreements: Sequence[studies.MirrorAgreement],
-) -> list[PlantGoals]:
-    """The two goals on every plant of ``runs``, in their order: each magnitude's median over
-    the seeds and its verdict, and the mirror pairs of ``agreements`` flown at more than one
-    seed that meet the goal."""
+def plant_goals(runs: Sequence[GoalRuns], flown: Mapping[str, Flown]) -> list[PlantGoals]:
+    """The magnitudes on every plant of ``runs``, in their order: each one's median over the
+    seeds and its verdict."""
     table = {e.key: e for e in EXPERIMENTS}
-    mirror = studies.over_seeds(agreements)
     by: dict[str, dict[str, dict[int, dict[str, RunSpec]]]] = {}
     for plant, key, seed, roles in runs:
         by.setdefault(plant, {}).setdefault(key, {})[seed] = roles
@@ -104,10 +96,7 @@ def plant_goals(
             exp = table[key]
             by_seed = {s: verdicts.evaluate(exp, logs_of(r, flown)) for s, r in per_seed.items()}
             for f in seeds.aggregate(exp, by_seed):
-                if f.claim.quantity == "steady" and f.counted:
-                    never = f.median is None or math.isnan(float(f.median))
-                    med = None if never else float(f.median)
-                    mags.append(Magnitude(key, f.what, f.claim.text, med, f.verdict))
-        ags = mirror.get(plant, [])
-        out.append(PlantGoals(plant, tuple(mags), sum(a.robust for a in ags), len(ags)))
+                if f.magnitude:
+                    mags.append(Magnitude(key, f.what, f.claim.text, jsonable(f.median), f.verdict))
+        out.append(PlantGoals(plant, tuple(mags)))
     return out

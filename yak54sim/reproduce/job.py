@@ -90,8 +90,8 @@ class Results:
     budget: list[budget.BudgetFigure] | None = None
     """The error budget's study: each part's share of the steady error (None: not selected)."""
     goals: list[PlantGoals] | None = None
-    """Issue 23's two goals (the steady-error magnitudes, the mirrored captures) on each plant
-    the side-force study flies at every seed (None: not selected)."""
+    """The steady-error magnitudes on each plant the side-force study flies at every seed, the
+    first of issue 23's two goals beside its mirrored captures (None: not selected)."""
 
     def figures(self) -> list[seeds.SeedFigure]:
         """Every figure of every experiment over the seeds."""
@@ -215,8 +215,9 @@ def reproduce(
                 specs += list(trio)
     if "sensors" in sts:
         specs += [spec for _, _, spec in studies.sensor_specs()]
-    goal_runs = goals.goal_specs(seed_list) if "sideforce" in sts else []
+    goal_runs: list[goals.GoalRuns] = []
     if "sideforce" in sts:
+        goal_runs = goals.goal_specs(seed_list)
         specs += [m[-1] for m in studies.mirror_specs(seed_list)]
         specs += [spec for *_, roles in goal_runs for spec in roles.values()]
     budget_runs = budget.budget_specs(seed_list) if "budget" in sts else []
@@ -232,11 +233,7 @@ def reproduce(
         logs = {b[-1].key: flown[b[-1].key].log for b in budget_runs if b[-1].key in flown}
         budget_figures = budget.budget_figures(budget_runs, logs)
     mirror = _mirror_rows(flown, seed_list) if "sideforce" in sts else None
-    plant_goals = (
-        goals.plant_goals(goal_runs, flown, studies.mirror_agreements(mirror))
-        if mirror is not None
-        else None
-    )
+    plant_goals = goals.plant_goals(goal_runs, flown) if mirror is not None else None
     res = Results(
         results,
         flown,

@@ -922,13 +922,19 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "left, 10 + y0 from it, still fast. Each seed draws its own AHRS bias and coloured "
         "error, which act like a side force of either sign."
     )
-    _goals(rep, m.goals)
+    _goals(rep, m.goals, m.agreements)
 
 
-def _goals(rep: Report, plant_goals: Sequence[PlantGoals]) -> None:
-    """Issue 23's two goals on each plant flown at every seed, side by side."""
+def _goals(
+    rep: Report,
+    plant_goals: Sequence[PlantGoals],
+    agreements: Sequence[studies.MirrorAgreement],
+) -> None:
+    """Issue 23's two goals on each plant flown at every seed, side by side: its magnitudes
+    and its mirrored captures (``agreements``)."""
     if not plant_goals:
         return
+    mirror = studies.over_seeds(agreements)
     first = plant_goals[0].magnitudes
     rep.paragraph(
         "Issue 23's two goals on each plant flown at every seed: the steady-error magnitudes "
@@ -952,7 +958,8 @@ def _goals(rep: Report, plant_goals: Sequence[PlantGoals]) -> None:
                 g.plant,
                 *cells,
                 f"{g.inside} of {len(g.magnitudes)}",
-                f"{g.mirror_met} of {g.mirror_pairs}",
+                f"{sum(a.robust for a in mirror.get(g.plant, []))} of "
+                f"{len(mirror.get(g.plant, []))}",
             ]
         )
     rep.table(

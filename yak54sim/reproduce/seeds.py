@@ -143,6 +143,11 @@ class SeedFigure:
     def counted(self) -> bool:
         return self.strength not in NOT_COUNTED_CLASSES
 
+    @property
+    def magnitude(self) -> bool:
+        """A counted steady-error magnitude the thesis states (issue 23's band)."""
+        return self.claim.quantity == "steady" and self.counted
+
 
 def figure_class(exp: Experiment, row_banded: bool, claim: Claim) -> str:
     """The class a headline files a figure under."""
