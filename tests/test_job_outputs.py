@@ -159,12 +159,19 @@ JOBS = [
             "--cy0=-0.013",
             "--mass-scale",
             "1.0",
+            "--gm-std",
+            "1.0,2.5",
+            "--gps-std",
+            "1.7",
+            "--seeds",
+            "1",
             "--jobs",
             "1",
             "--quiet",
             "--out",
             str(out),
-        ],
+        ],  # two grid points at one seed: a fit with a choice, in seconds (the default grid
+        # at five seeds is 30 runs, which the output protocol does not need)
         long=True,
     ),
     Job(
@@ -466,7 +473,7 @@ def _long(job: Job, out: Path, ctx: dict) -> list[str]:
         args = [a for a in args if a not in ("--duration", "2")] + ["--set", "duration_s=7200"]
     if job.name == "reproduce":
         args[args.index("ch3_sigma_p_small")] = "ch3_*"  # seven experiments, one at a time
-    if job.name == "calibrate":  # seven experiments on four grid points, one run at a time
+    if job.name == "calibrate":  # seven experiments on eight grid points, one run at a time
         from yak54sim.reproduce.experiments import by_key
 
         ch3 = [key for key in by_key() if key.startswith("ch3_")]  # reproduce's ch3_*
