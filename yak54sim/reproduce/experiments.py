@@ -535,6 +535,19 @@ LOITER_VARIANTS = (
 """Loiters (flown with the thesis's leg shift at 300 m, section 6.4.6): the threshold the
 thesis gives only in Chapter 6, 200 m instead of 300 m; and the fillet arcs with the turn-rate
 feed-forward the reproduction flew before issue 18 (200 m radius)."""
+MANIFOLD_STIFFNESS = (
+    Variant(
+        "tau06", "the law's stiffness (Table 6.1's tau, eps)", (("guidance.params.tau_s", 0.6),)
+    ),
+    Variant("eps06", "the law's stiffness (Table 6.1's tau, eps)", (("guidance.params.eps", 0.6),)),
+    Variant("gps_white20", "GPS position noise", (("sensors.gps.position_noise_std_m", 2.0),)),
+)
+"""The 3-D manifold's steady errors (issue 23: a third to a half of the flights'). On a
+straight leg its equivalent control (6.28) cancels the turn of a steady bank phi_s, which
+leaves sigma = -tau eps g tan(phi_s) / (gamma k V) inside the boundary layer: the offset a side
+force or an AHRS error leaves grows with tau eps. The law softer, Table 6.1's tau (0.3 s) or
+eps (0.3) doubled, against an error on the position the law cannot reject: the GPS position's
+white noise at 2.0 m, four times the budget's 0.5 m."""
 SMALLER_ENTRY = (Variant("entry50", "initial error", (("initial.east_m", -550.0),)),)
 """Circle captures: 50 m outside instead of 100 m (the initial error is not given)."""
 ERROR_FREE = (
@@ -1016,6 +1029,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             ),
             Row("peak aileron", below("aileron", 5.0, "< 5 deg"), "deg", peak(DA)),
         ),
+        variants=MANIFOLD_STIFFNESS,
     ),
     Experiment(
         "ch6_m3d_circles",
@@ -1054,7 +1068,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
             *loiter_rows(between("steady", 6.0, 7.0, "6 m to 7 m")),
             Row("peak commanded bank", below("bank", 42.0, "< 42 deg"), "deg", peak(PHI_REF)),
         ),
-        variants=LOITER_VARIANTS,
+        variants=LOITER_VARIANTS + MANIFOLD_STIFFNESS,
     ),
     Experiment(
         "ch6_compare",
