@@ -233,3 +233,26 @@ def test_the_choice_without_the_figures_some_points_never_produce():
     assert section.index("| 0.0 | 8.45 | 15.21 |") < section.index(
         "| -0.008 | 9.25 | 10.25 **(chosen)** |"
     )
+
+
+def test_the_gps_white_noise_is_held_at_its_documented_value_unless_freed():
+    """``--gps-white`` (sensors.gps.position_noise_std_m): one value holds it fixed, by default
+    at its documented 0.5 m; a list frees it, one grid point per value, and the command line
+    that plant.json records names it."""
+    from yak54sim.reproduce import budget
+    from yak54sim.reproduce.calibrate_cli import _command, _inputs, build_parser
+
+    key = "sensors.gps.position_noise_std_m"
+    base = ["--training", "ch3_sigma_p_small", "--models", "cg", "--cy0=-0.008"]
+    base += ["--gm-std", "1.0", "--gps-std", "1.7", "--turn-error", "0"]
+    ap = build_parser()
+    args = ap.parse_args(base)
+    _, plan = _inputs(args, ap)
+    assert plan["fixed"][key] == budget.DOCUMENTED[key] == 0.5
+    assert [p.get(key) for p in plan["grid"]] == [None]
+    assert "--gps-white=0.5" in _command(args)
+    args = ap.parse_args([*base, "--gps-white", "0.5,2.0"])
+    _, plan = _inputs(args, ap)
+    assert key not in plan["fixed"]
+    assert sorted(p[key] for p in plan["grid"]) == [0.5, 2.0]
+    assert "--gps-white=0.5,2.0" in _command(args)

@@ -77,10 +77,19 @@ default it is held at 0, the budget without it). docs/calibration-turn-error.md 
 it freed."""
 
 
+GPS_WHITE: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0, 2.5)
+"""The GPS position's white noise (``sensors.gps.position_noise_std_m``, m) when the calibration
+frees it (``--gps-white``; by default it is held at its documented 0.5 m). An error on the
+measured position raises the 3-D manifold's steady errors nearly as much as sigma_p's, where a
+side force or an AHRS error moves it a third to a half as much (its equivalent control (6.28)
+cancels a steady bank's turn); docs/calibration-gps-white.md is the fit with it freed."""
+
+
 DOCUMENTED: dict[str, Any] = {
     "sensors.ahrs.gm_attitude_std_deg": 1.94,
     "sensors.gps.drift_std_m": 1.70,
     "sensors.ahrs.turn_error_fraction": 0.0,
+    "sensors.gps.position_noise_std_m": 0.5,
     "plant.cy0": -0.013,
 }
 """The documented value of each free parameter: what the calibration holds it at when the

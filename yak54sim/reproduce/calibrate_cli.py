@@ -1,9 +1,10 @@
 """``yak54sim calibrate [--training KEYS] [--models LIST] [--cy0 LIST] [--fin-cy0 LIST]
-[--gm-std LIST] [--gps-std LIST] [--turn-error LIST] [--mass-scale LIST] [--seeds N] [--out DIR]
-[--force] [--resume] [--jobs N] [--adopt]``: fit the free plant and error-budget numbers on a
-declared training set of the thesis's experiments, on the median of every figure over seeds 1..N
-(yak54sim/reproduce/calibration.py), and write the fit, its residuals, the cost profile of
-every free parameter and the chosen values (DIR/calibration.json, DIR/calibration.md);
+[--gm-std LIST] [--gps-std LIST] [--turn-error LIST] [--gps-white LIST] [--mass-scale LIST]
+[--seeds N] [--out DIR] [--force] [--resume] [--jobs N] [--adopt]``: fit the free plant and
+error-budget numbers on a declared training set of the thesis's experiments, on the median of
+every figure over seeds 1..N (yak54sim/reproduce/calibration.py), and write the fit, its
+residuals, the cost profile of every free parameter and the chosen values (DIR/calibration.json,
+DIR/calibration.md);
 ``--adopt`` also writes them into scenarios/thesis/plant.json, the plant of every reproduction
 run. A list of one value holds that number fixed.
 
@@ -91,6 +92,12 @@ def build_parser(prog: str = "yak54sim calibrate") -> argparse.ArgumentParser:
         f"off, the adopted budget; its grid when freed: {_csv(budget.TURN_ERRORS)})",
     )
     ap.add_argument(
+        "--gps-white",
+        default=_csv([budget.DOCUMENTED["sensors.gps.position_noise_std_m"]]),
+        help="GPS white noise, sensors.gps.position_noise_std_m values (m; default 0.5: held "
+        f"at its documented value; its grid when freed: {_csv(budget.GPS_WHITE)})",
+    )
+    ap.add_argument(
         "--mass-scale",
         default=_csv([budget.FIXED["plant.mass_scale"]]),
         help="mass factors (one value: fixed; default the documented 10 kg)",
@@ -144,6 +151,7 @@ def _inputs(args: argparse.Namespace, ap: argparse.ArgumentParser) -> tuple[tupl
             "sensors.ahrs.gm_attitude_std_deg": _floats("--gm-std", args.gm_std),
             "sensors.gps.drift_std_m": _floats("--gps-std", args.gps_std),
             "sensors.ahrs.turn_error_fraction": _floats("--turn-error", args.turn_error),
+            "sensors.gps.position_noise_std_m": _floats("--gps-white", args.gps_white),
         }
         fixed = dict(budget.FIXED)
         if len(mass) == 1:
@@ -185,6 +193,7 @@ def _command(args: argparse.Namespace, *more: str) -> str:
             f"--gm-std={args.gm_std}",
             f"--gps-std={args.gps_std}",
             f"--turn-error={args.turn_error}",
+            f"--gps-white={args.gps_white}",
             f"--mass-scale={args.mass_scale}",
             f"--seeds {args.seeds}",
             *more,
