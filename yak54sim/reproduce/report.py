@@ -871,7 +871,12 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "error in its place (sensors.ahrs.turn_error_fraction = "
         + ", and ".join(f"{t:g}" for t in studies.TURN_ERRORS)
         + ": an error odd in the bank, docs/equations.md section 11; a candidate the adopted "
-        "budget leaves off, docs/calibration-turn-error.md). "
+        "budget leaves off, docs/calibration-turn-error.md), or without its side force and with "
+        "a larger GPS white noise (sensors.gps.position_noise_std_m = "
+        + ", and ".join(f"{w:g}" for w in studies.GPS_WHITE_M)
+        + " m, the budget's 0.5 m: an error on the measured position, which raises the "
+        "3-D manifold's steady errors nearly as much as sigma_p's; "
+        "docs/calibration-gps-white.md). "
         f"Capture: the true |y| below {metrics.CAPTURE_M:g} m for good; offset, bank and "
         "sideslip: medians of the true values from 10 s after capture to the end (y > 0 right "
         "of the leg)."

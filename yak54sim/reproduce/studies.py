@@ -400,6 +400,16 @@ least-cost values, docs/calibration-turn-error.md; 0.5: the most steady-error ma
 their bands)."""
 TURN_PLANTS = tuple(f"chosen without its side force, turn error {f:g}" for f in TURN_ERRORS)
 """Their plants' names."""
+GPS_WHITE_M = (2.0, 2.5)
+"""The GPS white noise (``sensors.gps.position_noise_std_m``, m; the budget's is 0.5 m) flown
+without the side force: an error on the measured position, which raises the 3-D manifold's
+steady errors nearly as much as sigma_p's (the backing runs of ch6_m3d_sharp and
+ch6_m3d_loiter). 2.5 m: the least cost without the side force in the fit with it freed,
+docs/calibration-gps-white.md (23.48 bands^2 there, 2.0 m 28.59)."""
+GPS_WHITE_PLANTS = tuple(
+    f"chosen without its side force, GPS white noise {w:g} m" for w in GPS_WHITE_M
+)
+"""Their plants' names."""
 PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
     "before (force at the CG)": PLANT_BEFORE_CHANGES,
     "fin force, rudder trim": (
@@ -421,6 +431,10 @@ PLANTS: dict[str, tuple[tuple[str, Any], ...]] = {
         name: (("plant.cy0", 0.0), ("sensors.ahrs.turn_error_fraction", f))
         for name, f in zip(TURN_PLANTS, TURN_ERRORS, strict=True)
     },
+    **{
+        name: (("plant.cy0", 0.0), ("sensors.gps.position_noise_std_m", w))
+        for name, w in zip(GPS_WHITE_PLANTS, GPS_WHITE_M, strict=True)
+    },
 }
 """The plant before issue 18 (Cy0 = -0.013 at the CG, 10 kg, trimmed at zero sideslip with the
 rudder), the same Cy0 as a fin force at the fin arm of the model's rudder (0.933 m) trimmed as
@@ -429,11 +443,18 @@ the rudder at neutral (issue 18's trim), and the calibrated plant every experime
 reproduction's, scenarios/thesis/plant.json), and that plant with its calibrated Cy0 removed
 and every sensor error kept (is a mirrored capture's asymmetry the side force's?), or with a
 smaller side force (:data:`SMALLER_CY0`: how small it must be for the mirrored captures to
-agree), or with an AHRS turn error in its place (:data:`TURN_ERRORS`)."""
+agree), or with an AHRS turn error in its place (:data:`TURN_ERRORS`), or with a larger GPS
+white noise (:data:`GPS_WHITE_M`)."""
 CHOSEN = "chosen"
 NO_SIDE_FORCE = "chosen without its side force"
 BEFORE = "before (force at the CG)"
-EVERY_SEED_PLANTS = (CHOSEN, NO_SIDE_FORCE, *SMALLER_SIDE_FORCES, *TURN_PLANTS)
+EVERY_SEED_PLANTS = (
+    CHOSEN,
+    NO_SIDE_FORCE,
+    *SMALLER_SIDE_FORCES,
+    *TURN_PLANTS,
+    *GPS_WHITE_PLANTS,
+)
 """The plants flown at every seed: the mirrored captures and issue 23's two goals on each."""
 MIRROR_OFFSET_M = 200.0
 MIRROR_SPEEDS = (28.0, 33.0, 38.0)
