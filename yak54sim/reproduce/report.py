@@ -37,6 +37,7 @@ from yak54sim.reproduce.findings import (
     EnvelopeStudy,
     ExperimentFindings,
     HeadlineCounts,
+    MirrorStudy,
     OrbitStudy,
     ReproduceFindings,
     reproduce_findings,
@@ -847,13 +848,9 @@ def _mirror_goal_text(agreements: Sequence[studies.MirrorAgreement]) -> str:
     )
 
 
-def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> None:
-    m = f.mirror
-    if m is None:
-        return
-
-    rep.heading("The side force: straight-leg trim, and mirrored captures")
-    rep.paragraph(
+def _mirror_method_text(m: MirrorStudy) -> str:
+    """The side-force study's opening paragraph: the leg, the laws and the plants flown."""
+    return (
         "Straight northbound leg (`ch3_sigma_p_small`, 90 s, no turbulence), starting "
         f"{studies.MIRROR_OFFSET_M:g} m to the right or to the left, flying parallel; every "
         "sliding-mode law with its chapter's roll autopilot. Plants: the nominal model, before "
@@ -881,6 +878,15 @@ def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> Non
         "sideslip: medians of the true values from 10 s after capture to the end (y > 0 right "
         "of the leg)."
     )
+
+
+def _mirror(rep: Report, f: ReproduceFindings, pngs: Mapping[str, bytes]) -> None:
+    m = f.mirror
+    if m is None:
+        return
+
+    rep.heading("The side force: straight-leg trim, and mirrored captures")
+    rep.paragraph(_mirror_method_text(m))
     rep.paragraph(
         f"Straight-leg trims flown (sigma_p from the right, 4 m/s along the leg, seed "
         f"{m.first_seed}):"
