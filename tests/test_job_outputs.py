@@ -170,8 +170,8 @@ JOBS = [
             "--quiet",
             "--out",
             str(out),
-        ],  # two grid points at one seed: a fit with a choice, in seconds (the default grid
-        # at five seeds is 30 runs, which the output protocol does not need)
+        ],  # two grid points at one seed: a fit with a choice, in seconds (the default grid,
+        # 9 points at five seeds, is 45 runs, which the output protocol does not need)
         long=True,
     ),
     Job(

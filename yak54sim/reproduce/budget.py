@@ -39,6 +39,7 @@ from typing import Any
 
 from yak54sim.reproduce import seeds
 from yak54sim.reproduce.experiments import PLANT_BEFORE_CHANGES, RunSpec, by_key
+from yak54sim.sim.sensors import GpsParams
 
 Changes = tuple[tuple[str, Any], ...]
 
@@ -89,7 +90,7 @@ DOCUMENTED: dict[str, Any] = {
     "sensors.ahrs.gm_attitude_std_deg": 1.94,
     "sensors.gps.drift_std_m": 1.70,
     "sensors.ahrs.turn_error_fraction": 0.0,
-    "sensors.gps.position_noise_std_m": 0.5,
+    "sensors.gps.position_noise_std_m": GpsParams().position_noise_std_m,  # the scenario default
     "plant.cy0": -0.013,
 }
 """The documented value of each free parameter: what the calibration holds it at when the

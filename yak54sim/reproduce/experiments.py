@@ -535,11 +535,10 @@ LOITER_VARIANTS = (
 """Loiters (flown with the thesis's leg shift at 300 m, section 6.4.6): the threshold the
 thesis gives only in Chapter 6, 200 m instead of 300 m; and the fillet arcs with the turn-rate
 feed-forward the reproduction flew before issue 18 (200 m radius)."""
+_STIFFNESS = "the law's stiffness (Table 6.1's tau, eps)"
 MANIFOLD_STIFFNESS = (
-    Variant(
-        "tau06", "the law's stiffness (Table 6.1's tau, eps)", (("guidance.params.tau_s", 0.6),)
-    ),
-    Variant("eps06", "the law's stiffness (Table 6.1's tau, eps)", (("guidance.params.eps", 0.6),)),
+    Variant("tau06", _STIFFNESS, (("guidance.params.tau_s", 0.6),)),
+    Variant("eps06", _STIFFNESS, (("guidance.params.eps", 0.6),)),
     Variant("gps_white20", "GPS position noise", (("sensors.gps.position_noise_std_m", 2.0),)),
 )
 """The 3-D manifold's steady errors (issue 23: a third to a half of the flights'). On a

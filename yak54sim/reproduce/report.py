@@ -28,7 +28,7 @@ import numpy as np
 from yak54sim.analysis.findings import FigureNote
 from yak54sim.analysis.report import Report, png_bytes
 from yak54sim.arguments import jsonable
-from yak54sim.reproduce import bands, figures, metrics, seeds, studies, verdicts
+from yak54sim.reproduce import bands, budget, figures, metrics, seeds, studies, verdicts
 from yak54sim.reproduce.experiments import CHAPTERS, RunSpec
 from yak54sim.reproduce.findings import (
     BudgetStudy,
@@ -871,7 +871,8 @@ def _mirror_method_text(m: MirrorStudy) -> str:
         "budget leaves off, docs/calibration-turn-error.md), or without its side force and with "
         "a larger GPS white noise (sensors.gps.position_noise_std_m = "
         + ", and ".join(f"{w:g}" for w in studies.GPS_WHITE_M)
-        + " m, the budget's 0.5 m: an error on the measured position, which raises the "
+        + f" m, the budget's {budget.DOCUMENTED['sensors.gps.position_noise_std_m']:g} m: an "
+        "error on the measured position, which raises the "
         "3-D manifold's steady errors nearly as much as sigma_p's; "
         "docs/calibration-gps-white.md). "
         f"Capture: the true |y| below {metrics.CAPTURE_M:g} m for good; offset, bank and "
@@ -958,6 +959,7 @@ def _goals(
     )
     rows = []
     for g in plant_goals:
+        pairs = mirror.get(g.plant, [])
         cells = [
             "never"
             if m.median_m is None
@@ -969,8 +971,7 @@ def _goals(
                 g.plant,
                 *cells,
                 f"{g.inside} of {len(g.magnitudes)}",
-                f"{sum(a.robust for a in mirror.get(g.plant, []))} of "
-                f"{len(mirror.get(g.plant, []))}",
+                f"{sum(a.robust for a in pairs)} of {len(pairs)}",
             ]
         )
     rep.table(
