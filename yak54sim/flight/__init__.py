@@ -19,6 +19,8 @@ Modules (each holds one thing):
 * :mod:`yak54sim.flight.ulog`, :mod:`yak54sim.flight.dataflash` and :mod:`yak54sim.flight.tlog`:
   the importers, each a tuple of channel readers; :mod:`yak54sim.flight.importing`:
   :func:`import_log`, which picks one by file content.
+* :mod:`yak54sim.flight.gps_noise`: the GPS's fix-to-fix residual across the track in flight,
+  which bounds the receiver's white noise (the import's summary).
 * :mod:`yak54sim.flight.wind`: steady wind from ground speed versus course, or the wind triangle.
 * :mod:`yak54sim.flight.align` and :mod:`yak54sim.flight.differences`: aligning two logs and their
   per-segment differences.

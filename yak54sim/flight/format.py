@@ -335,6 +335,25 @@ class StartTime(_M):
     )
 
 
+class GpsNoise(_M):
+    """The GPS position's fix-to-fix residual against its velocity, along and across the track
+    (:mod:`yak54sim.flight.gps_noise`): what bounds the receiver's white noise in flight."""
+
+    intervals: int = Field(..., ge=0, description="fix-to-fix intervals used")
+    min_speed_mps: float = Field(..., description="fixes below this ground speed left out, m/s")
+    median_interval_s: float = Field(..., description="median time between the fixes, s")
+    across_std_m: float = Field(..., ge=0.0, description="across-track residual's std, m")
+    across_p95_m: float = Field(
+        ..., ge=0.0, description="95th percentile of the across-track residual's size, m"
+    )
+    along_std_m: float = Field(
+        ..., ge=0.0, description="along-track residual's std (holds the stamps' jitter), m"
+    )
+    white_bound_m: float = Field(
+        ..., ge=0.0, description="across_std_m / sqrt(2): the most white noise per axis, m"
+    )
+
+
 class LogSummary(_M):
     """The log's own facts: parameters, events, message rates, flight time and distance."""
 
@@ -353,6 +372,9 @@ class LogSummary(_M):
         0.0, ge=0.0, description="horizontal GPS distance flown while airborne, m"
     )
     takeoffs: int = Field(0, ge=0, description="lift-offs the land detector saw")
+    gps_noise: GpsNoise | None = Field(
+        None, description="the GPS's fix-to-fix residual in flight (null: too few fixes)"
+    )
     start_time: StartTime = Field(
         default_factory=StartTime, description="how start_utc was found and checked"
     )
@@ -698,6 +720,7 @@ def markdown_doc() -> str:
         *_sidecar_rows(LogSummary, "summary."),
         *_sidecar_rows(LogEvent, "summary.events[i]."),
         *_sidecar_rows(MessageRate, "summary.message_rates.NAME."),
+        *_sidecar_rows(GpsNoise, "summary.gps_noise."),
         "",
         *ROWS_DOC,
         "",

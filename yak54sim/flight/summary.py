@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from yak54sim.flight import format as fmt
+from yak54sim.flight.gps_noise import across_track_noise, noise_line
 
 CORRUPT_S = 60.0
 """A time message whose UNIX time at t_s = 0 is further than this from the median is corrupt."""
@@ -137,6 +138,7 @@ def log_summary(b: Any, frame: pd.DataFrame) -> fmt.LogSummary:
         flight_time_s=round(time_s, 3),
         distance_m=round(dist, 1),
         takeoffs=takeoffs,
+        gps_noise=across_track_noise(frame, b.in_air),
         start_time=b.start_time,
     )
 
@@ -161,6 +163,8 @@ def summary_lines(side: fmt.Sidecar, timeline: int = TIMELINE_LINES) -> list[str
         f"flown ({s.takeoffs} take-off(s), land detector; GPS distance while airborne)",
         f"parameters: {len(s.parameters)} (all in the sidecar's summary.parameters)",
     ]
+    if s.gps_noise is not None:
+        out.insert(2, noise_line(s.gps_noise))
     busiest = sorted(s.message_rates.items(), key=lambda kv: -kv[1].count)[:8]
     out.append(
         f"messages: {len(s.message_rates)} types; most frequent "
