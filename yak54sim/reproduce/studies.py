@@ -405,7 +405,8 @@ GPS_WHITE_M = (2.0, 2.5)
 without the side force: an error on the measured position, which raises the 3-D manifold's
 steady errors nearly as much as sigma_p's (the backing runs of ch6_m3d_sharp and
 ch6_m3d_loiter). 2.5 m: the least cost without the side force in the fit with it freed,
-docs/calibration-gps-white.md (23.48 bands^2 there, 2.0 m 28.59)."""
+docs/calibration-gps-white.md (2.0 m the next); a real receiver's white noise across the
+track in flight is bounded by :mod:`yak54sim.flight.gps_noise` (the import's summary)."""
 GPS_WHITE_PLANTS = tuple(
     f"chosen without its side force, GPS white noise {w:g} m" for w in GPS_WHITE_M
 )
