@@ -72,13 +72,13 @@ bias and white part) and the GPS's correlated error (1.70 m per axis: 2.0 m CEP;
 model's earlier value)."""
 
 
-TURN_ERRORS: tuple[float, ...] = (0.0, 0.2, 0.35, 0.5)
+TURN_ERROR_GRID: tuple[float, ...] = (0.0, 0.2, 0.35, 0.5)
 """The AHRS turn error's grid when the calibration frees it (``--turn-error``; a candidate: by
 default it is held at 0, the budget without it). docs/calibration-turn-error.md is the fit with
 it freed."""
 
 
-GPS_WHITE: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0, 2.5)
+GPS_WHITE_GRID: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0, 2.5)
 """The GPS position's white noise (``sensors.gps.position_noise_std_m``, m) when the calibration
 frees it (``--gps-white``; by default it is held at its documented 0.5 m). An error on the
 measured position raises the 3-D manifold's steady errors nearly as much as sigma_p's, where a

@@ -89,13 +89,13 @@ def build_parser(prog: str = "yak54sim calibrate") -> argparse.ArgumentParser:
         "--turn-error",
         default=_csv([budget.DOCUMENTED["sensors.ahrs.turn_error_fraction"]]),
         help="AHRS turn error, sensors.ahrs.turn_error_fraction values (0..1; default 0: held "
-        f"off, the adopted budget; its grid when freed: {_csv(budget.TURN_ERRORS)})",
+        f"off, the adopted budget; its grid when freed: {_csv(budget.TURN_ERROR_GRID)})",
     )
     ap.add_argument(
         "--gps-white",
         default=_csv([budget.DOCUMENTED["sensors.gps.position_noise_std_m"]]),
         help="GPS white noise, sensors.gps.position_noise_std_m values (m; default 0.5: held "
-        f"at its documented value; its grid when freed: {_csv(budget.GPS_WHITE)})",
+        f"at its documented value; its grid when freed: {_csv(budget.GPS_WHITE_GRID)})",
     )
     ap.add_argument(
         "--mass-scale",
