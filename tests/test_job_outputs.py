@@ -473,7 +473,7 @@ def _long(job: Job, out: Path, ctx: dict) -> list[str]:
         args = [a for a in args if a not in ("--duration", "2")] + ["--set", "duration_s=7200"]
     if job.name == "reproduce":
         args[args.index("ch3_sigma_p_small")] = "ch3_*"  # seven experiments, one at a time
-    if job.name == "calibrate":  # seven experiments on eight grid points, one run at a time
+    if job.name == "calibrate":  # seven experiments on six grid points, one run at a time
         from yak54sim.reproduce.experiments import by_key
 
         ch3 = [key for key in by_key() if key.startswith("ch3_")]  # reproduce's ch3_*

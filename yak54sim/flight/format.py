@@ -342,16 +342,23 @@ class GpsNoise(_M):
     intervals: int = Field(..., ge=0, description="fix-to-fix intervals used")
     min_speed_mps: float = Field(..., description="fixes below this ground speed left out, m/s")
     median_interval_s: float = Field(..., description="median time between the fixes, s")
-    across_std_m: float = Field(..., ge=0.0, description="across-track residual's std, m")
+    across_std_m: float = Field(
+        ...,
+        ge=0.0,
+        description="across-track residual's std, m (over sqrt(2): the most white noise per axis)",
+    )
     across_p95_m: float = Field(
         ..., ge=0.0, description="95th percentile of the across-track residual's size, m"
     )
     along_std_m: float = Field(
         ..., ge=0.0, description="along-track residual's std (holds the stamps' jitter), m"
     )
-    white_bound_m: float = Field(
-        ..., ge=0.0, description="across_std_m / sqrt(2): the most white noise per axis, m"
-    )
+
+    @property
+    def white_bound_m(self) -> float:
+        """The most white noise per axis across the track, m: ``across_std_m`` / sqrt(2) (the
+        difference of two independent draws)."""
+        return self.across_std_m / math.sqrt(2.0)
 
 
 class LogSummary(_M):

@@ -25,12 +25,11 @@ the simulator's ``sensors.gps.position_noise_std_m`` is to be set against.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pandas as pd
 
 from yak54sim.flight import format as fmt
+from yak54sim.flight.resample import new_samples
 
 MIN_SPEED_MPS = 10.0
 """Fixes below this GPS ground speed are left out (a hover or the ground: no track)."""
@@ -50,9 +49,7 @@ def _fixes(frame: pd.DataFrame, air: np.ndarray | None) -> pd.DataFrame:
     ok = np.isfinite(g.to_numpy()).all(axis=1)
     if air is not None:
         ok &= np.asarray(air, bool)
-    ne = g[["gps_north_m", "gps_east_m"]].to_numpy()
-    new = np.ones(len(g), bool)
-    new[1:] = (ne[1:] != ne[:-1]).any(axis=1)
+    new = new_samples(g["gps_north_m"].to_numpy(), g["gps_east_m"].to_numpy())
     fast = np.hypot(g["gps_vn_mps"].to_numpy(), g["gps_ve_mps"].to_numpy()) >= MIN_SPEED_MPS
     return g[ok & new & fast]
 
@@ -67,24 +64,21 @@ def across_track_noise(frame: pd.DataFrame, air: np.ndarray | None) -> fmt.GpsNo
     if len(t) < 2:
         return None
     dt = np.diff(t)
-    mean_v = v[1:] + v[:-1]
-    r = np.diff(p, axis=0) - 0.5 * mean_v * dt[:, None]
-    u = mean_v / np.linalg.norm(mean_v, axis=1)[:, None]
     keep = (dt > 0.0) & (dt <= MAX_INTERVAL_S)
     if int(keep.sum()) < MIN_INTERVALS:
         return None
-    r, u = r[keep], u[keep]
+    v_mid = (0.5 * (v[1:] + v[:-1]))[keep]
+    r = np.diff(p, axis=0)[keep] - v_mid * dt[keep, None]
+    u = v_mid / np.linalg.norm(v_mid, axis=1)[:, None]
     along = r[:, 0] * u[:, 0] + r[:, 1] * u[:, 1]
     across = -r[:, 0] * u[:, 1] + r[:, 1] * u[:, 0]  # positive to the right of the track
-    std = float(np.std(across))
     return fmt.GpsNoise(
         intervals=int(keep.sum()),
         min_speed_mps=MIN_SPEED_MPS,
         median_interval_s=round(float(np.median(dt[keep])), 4),
-        across_std_m=round(std, 4),
+        across_std_m=round(float(np.std(across)), 4),
         across_p95_m=round(float(np.percentile(np.abs(across), 95.0)), 4),
         along_std_m=round(float(np.std(along)), 4),
-        white_bound_m=round(std / math.sqrt(2.0), 4),
     )
 
 

@@ -35,6 +35,17 @@ def latest(
     return out
 
 
+def new_samples(*columns: np.ndarray) -> np.ndarray:
+    """Per row: True where a held column has a new sample, i.e. any of ``columns`` differs
+    from the row before (the first row is new). :func:`latest` repeats a sample on the rows
+    after it; this finds each sample once (a NaN never equals itself, so it counts as new)."""
+    cols = [np.asarray(c, dtype=float) for c in columns]
+    new = np.ones(cols[0].size, bool)
+    if cols[0].size:
+        new[1:] = np.any([c[1:] != c[:-1] for c in cols], axis=0)
+    return new
+
+
 def max_age_for(
     t_src_s: np.ndarray, factor: float = GAP_FACTOR, floor_s: float = MIN_AGE_S
 ) -> float:

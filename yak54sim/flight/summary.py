@@ -161,10 +161,9 @@ def summary_lines(side: fmt.Sidecar, timeline: int = TIMELINE_LINES) -> list[str
         f"start: {start} (from {st.source or '-'}{check})",
         f"flight: {s.flight_time_s:.1f} s airborne of {s.span_s:.1f} s, {s.distance_m:.0f} m "
         f"flown ({s.takeoffs} take-off(s), land detector; GPS distance while airborne)",
+        *([] if s.gps_noise is None else [noise_line(s.gps_noise)]),
         f"parameters: {len(s.parameters)} (all in the sidecar's summary.parameters)",
     ]
-    if s.gps_noise is not None:
-        out.insert(2, noise_line(s.gps_noise))
     busiest = sorted(s.message_rates.items(), key=lambda kv: -kv[1].count)[:8]
     out.append(
         f"messages: {len(s.message_rates)} types; most frequent "

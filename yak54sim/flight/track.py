@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from yak54sim.flight import format as fmt
+from yak54sim.flight.resample import new_samples
 
 GPX_NS = "http://www.topografix.com/GPX/1/1"
 KML_NS = "http://www.opengis.net/kml/2.2"
@@ -44,9 +45,7 @@ def _fixes(frame: Any, side: fmt.Sidecar) -> dict[str, np.ndarray]:
     n, e = frame["gps_north_m"].to_numpy(float), frame["gps_east_m"].to_numpy(float)
     alt = frame["gps_alt_m"].to_numpy(float)
     ok = np.isfinite(n) & np.isfinite(e) & np.isfinite(alt)
-    new = np.ones(n.size, bool)
-    new[1:] = (n[1:] != n[:-1]) | (e[1:] != e[:-1])
-    idx = np.flatnonzero(ok & new)
+    idx = np.flatnonzero(ok & new_samples(n, e))
     lat, lon = latlon_from_ne(n[idx], e[idx], side.origin.lat_deg, side.origin.lon_deg)
     return {
         "i": idx,

@@ -67,6 +67,7 @@ from typing import Any, Literal
 import numpy as np
 
 from yak54sim.flight.reader import FlightLog
+from yak54sim.flight.resample import new_samples
 
 MIN_COVERAGE_DEG = 270.0
 """Least course coverage (360 deg minus the largest gap between logged courses) for the circle."""
@@ -294,9 +295,7 @@ def samples(
         keep &= t >= t_start_s
     if t_end_s is not None:
         keep &= t <= t_end_s
-    new = np.ones(len(t), dtype=bool)
-    new[1:] = (vn[1:] != vn[:-1]) | (ve[1:] != ve[:-1])
-    idx = np.flatnonzero(keep & new)
+    idx = np.flatnonzero(keep & new_samples(vn, ve))
     vd = df["ahrs_vd_mps"].to_numpy(float)[idx]
     above, source = height_offset_m(log)
     return WindSamples(

@@ -94,8 +94,9 @@ def build_parser(prog: str = "yak54sim calibrate") -> argparse.ArgumentParser:
     ap.add_argument(
         "--gps-white",
         default=_csv([budget.DOCUMENTED["sensors.gps.position_noise_std_m"]]),
-        help="GPS white noise, sensors.gps.position_noise_std_m values (m; default 0.5: held "
-        f"at its documented value; its grid when freed: {_csv(budget.GPS_WHITE_GRID)})",
+        help="GPS white noise, sensors.gps.position_noise_std_m values (m; default "
+        f"{budget.DOCUMENTED['sensors.gps.position_noise_std_m']:g}: held at its documented "
+        f"value; its grid when freed: {_csv(budget.GPS_WHITE_GRID)})",
     )
     ap.add_argument(
         "--mass-scale",
